@@ -1,0 +1,136 @@
+"""The one container every part exchanges: episodes of frames and discrete actions joined along time."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+FRAME_SHAPE = (64, 64, 3)
+
+
+@dataclass(frozen=True)
+class Trajectories:
+    """Episodes stored end to end.
+
+    frames:       (N, 64, 64, 3) uint8, every frame of every episode
+    actions:      (N,) int64, the action taken at each frame (0 = stop ends an episode)
+    episode_ends: (E,) int64, cumulative end index of each episode (exclusive)
+    task:         (E,) int64, task index of each episode
+    replayed:     True when the data was generated, not recorded
+    """
+
+    frames: np.ndarray
+    actions: np.ndarray
+    episode_ends: np.ndarray
+    task: np.ndarray
+    replayed: bool = False
+
+    def __post_init__(self) -> None:
+        n = len(self.frames)
+        if self.frames.dtype != np.uint8 or self.frames.shape[1:] != FRAME_SHAPE:
+            raise ValueError(f"frames must be uint8 (N, 64, 64, 3), got {self.frames.dtype} {self.frames.shape}")
+        if self.actions.shape != (n,):
+            raise ValueError(f"actions must have shape ({n},), got {self.actions.shape}")
+        if self.episode_ends.shape != self.task.shape:
+            raise ValueError("episode_ends and task must have one entry per episode")
+        if len(self.episode_ends) and (
+            self.episode_ends[-1] != n or np.any(np.diff(self.episode_ends) <= 0) or self.episode_ends[0] <= 0
+        ):
+            raise ValueError("episode_ends must be strictly increasing, positive and end at len(frames)")
+        if not len(self.episode_ends) and n:
+            raise ValueError("frames given without episode_ends")
+
+    # -- construction -------------------------------------------------------
+    @staticmethod
+    def empty() -> "Trajectories":
+        return Trajectories(
+            np.zeros((0, *FRAME_SHAPE), np.uint8), np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64)
+        )
+
+    @staticmethod
+    def from_episodes(
+        episodes: list[tuple[np.ndarray, np.ndarray]], task: int | list[int], replayed: bool = False
+    ) -> "Trajectories":
+        """Join (frames (T, 64, 64, 3), actions (T,)) pairs; `task` is one id for all or one per episode."""
+        if not episodes:
+            return Trajectories.empty()
+        tasks = [task] * len(episodes) if isinstance(task, (int, np.integer)) else list(task)
+        frames = np.concatenate([np.asarray(f, np.uint8) for f, _ in episodes])
+        actions = np.concatenate([np.asarray(a, np.int64) for _, a in episodes])
+        ends = np.cumsum([len(a) for _, a in episodes]).astype(np.int64)
+        return Trajectories(frames, actions, ends, np.asarray(tasks, np.int64), replayed)
+
+    @staticmethod
+    def concat(parts: list["Trajectories"]) -> "Trajectories":
+        parts = [p for p in parts if p.num_episodes]
+        if not parts:
+            return Trajectories.empty()
+        offsets = np.cumsum([0] + [p.num_frames for p in parts[:-1]])
+        return Trajectories(
+            np.concatenate([p.frames for p in parts]),
+            np.concatenate([p.actions for p in parts]),
+            np.concatenate([p.episode_ends + o for p, o in zip(parts, offsets)]),
+            np.concatenate([p.task for p in parts]),
+            replayed=all(p.replayed for p in parts),
+        )
+
+    # -- views --------------------------------------------------------------
+    @property
+    def num_frames(self) -> int:
+        return int(len(self.frames))
+
+    @property
+    def num_episodes(self) -> int:
+        return int(len(self.episode_ends))
+
+    @property
+    def episode_starts(self) -> np.ndarray:
+        return np.concatenate([[0], self.episode_ends[:-1]]).astype(np.int64)
+
+    @property
+    def lengths(self) -> np.ndarray:
+        return np.diff(np.concatenate([[0], self.episode_ends])).astype(np.int64)
+
+    def frame_task(self) -> np.ndarray:
+        """(N,) task id of every frame."""
+        return np.repeat(self.task, self.lengths)
+
+    def episode(self, i: int) -> tuple[np.ndarray, np.ndarray]:
+        s, e = int(self.episode_starts[i]), int(self.episode_ends[i])
+        return self.frames[s:e], self.actions[s:e]
+
+    def select(self, episode_ids: np.ndarray | list[int]) -> "Trajectories":
+        """A copy holding only the given episodes, in the given order."""
+        ids = np.asarray(episode_ids, np.int64)
+        if not len(ids):
+            return Trajectories.empty()
+        starts, ends = self.episode_starts[ids], self.episode_ends[ids]
+        index = np.concatenate([np.arange(s, e) for s, e in zip(starts, ends)])
+        return Trajectories(
+            np.ascontiguousarray(self.frames[index]),
+            self.actions[index],
+            np.cumsum(ends - starts).astype(np.int64),
+            self.task[ids],
+            self.replayed,
+        )
+
+    def of_task(self, task: int) -> "Trajectories":
+        return self.select(np.flatnonzero(self.task == task))
+
+    def first_frames(self) -> np.ndarray:
+        """(E, 64, 64, 3) the first frame of each episode."""
+        return self.frames[self.episode_starts]
+
+    def transitions(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Indices (i, i+1) of consecutive frames inside episodes, and the action between them.
+
+        Returns (src index (M,), dst index (M,), action (M,)); the last frame of an episode has no successor.
+        """
+        last = np.zeros(self.num_frames, bool)
+        last[self.episode_ends - 1] = True
+        src = np.flatnonzero(~last)
+        return src, src + 1, self.actions[src]
+
+    def nbytes(self) -> int:
+        return int(self.frames.nbytes + self.actions.nbytes + self.episode_ends.nbytes + self.task.nbytes)
