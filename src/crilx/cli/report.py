@@ -1,0 +1,55 @@
+"""`crilx-report DIR [--out OUT]`: build the report of every run found under DIR."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from crilx.report import DEFAULT_IDEAL_FALLBACK, NoResultsError, build_report
+
+PROG = "crilx-report"
+
+
+def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
+    p = argparse.ArgumentParser(
+        prog=PROG, description="Tables and figures of a sweep (every **/results.json under DIR)."
+    )
+    p.add_argument("dir", type=Path, help="a run or sweep directory")
+    p.add_argument("--out", type=Path, default=None, help="where the report goes (default: DIR/report)")
+    p.add_argument(
+        "--ideal-fallback",
+        default=DEFAULT_IDEAL_FALLBACK,
+        metavar="METHOD",
+        help="method whose last row stands in for alpha_ideal when no offline run exists (default: %(default)s)",
+    )
+    return p.parse_args(argv)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = parse_args(argv)
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter(f"{PROG}: warning: %(message)s"))
+    logger = logging.getLogger("crilx.report")
+    logger.addHandler(handler)
+    logger.propagate = False
+    try:
+        summary = build_report(args.dir, args.out, ideal_fallback=args.ideal_fallback)
+    except NoResultsError as e:
+        print(f"{PROG}: error: {e}", file=sys.stderr)
+        return 1
+    finally:
+        logger.removeHandler(handler)
+        logger.propagate = True
+    print(f"wrote {len(summary.files)} files to {summary.out} ({summary.runs} runs, {len(summary.methods)} methods)")
+    for line in summary.ideal_lines:
+        print(line)
+    if summary.missing:
+        print("missing: " + "; ".join(summary.missing))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

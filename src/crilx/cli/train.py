@@ -1,0 +1,92 @@
+"""`crilx`: the Hydra app that runs one continual experiment per config (or a sweep of them with -m).
+
+Before Hydra starts, the overrides are composed and validated once per swept value,
+so a bad setting fails in one line, with a non-zero exit, before any run begins.
+"""
+
+from __future__ import annotations
+
+import logging
+import sys
+from pathlib import Path
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig
+
+from crilx.config import CONF_DIR, ConfigError, compose_config, group_options, validate
+
+log = logging.getLogger("crilx")
+
+EXAMPLE = "crilx +method=cril seed=0,1,2,3,4 -m"
+_HYDRA_FLAGS = {"-m", "--multirun", "--cfg", "-c", "--info", "-i", "--help", "-h", "--hydra-help", "--resolve"}
+
+
+def _user_overrides(argv: list[str]) -> list[str]:
+    return [a for a in argv if not a.startswith("-") and "=" in a and not a.startswith("hydra")]
+
+
+def _expand(overrides: list[str]) -> list[list[str]]:
+    """One override list per swept value (others at their first value): enough to catch every bad value."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    parsed = OverridesParser.create().parse_overrides(overrides)
+    first = [f"{o.get_key_element()}={next(iter(o.sweep_string_iterator())) if o.is_sweep_override() else o.get_value_element_as_str()}" for o in parsed]
+    lists = [first]
+    for i, o in enumerate(parsed):
+        if o.is_sweep_override():
+            for v in list(o.sweep_string_iterator())[1:]:
+                alt = list(first)
+                alt[i] = f"{o.get_key_element()}={v}"
+                lists.append(alt)
+    return lists
+
+
+def precheck(argv: list[str]) -> None:
+    """Raise ConfigError (one line) if any run of this command line would be misconfigured."""
+    overrides = _user_overrides(argv)
+    if not any(o.lstrip("+~").split("=")[0] == "method" for o in overrides):
+        raise ConfigError(f"no method chosen; use +method=NAME with NAME in: {', '.join(group_options('method'))}; "
+                          f"e.g. {EXAMPLE}")
+    try:
+        expanded = _expand(overrides)
+    except Exception as e:  # the override grammar's own message
+        raise ConfigError(f"cannot parse overrides: {str(e).splitlines()[0]}") from None
+    for ov in expanded:
+        try:
+            cfg = compose_config(ov)
+        except Exception as e:
+            raise ConfigError(_one_line(e)) from None
+        validate(cfg)
+
+
+def _one_line(e: Exception) -> str:
+    lines = [ln.strip() for ln in str(e).splitlines() if ln.strip()]
+    return " ".join(lines[:3]) if lines else type(e).__name__
+
+
+@hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")
+def _app(cfg: DictConfig) -> None:
+    from crilx.run import train
+
+    run_dir = Path(HydraConfig.get().runtime.output_dir)
+    out = train(cfg, run_dir)
+    acc = out["accuracy"][-1] if out["accuracy"] else []
+    vals = [a for a in acc if a is not None]
+    log.info("%s seed=%s done: final accuracy %.3f -> %s", out["method"], out["seed"],
+             sum(vals) / max(len(vals), 1), run_dir / "results.json")
+
+
+def main() -> None:
+    argv = sys.argv[1:]
+    if not any(a in _HYDRA_FLAGS for a in argv if a not in ("-m", "--multirun")):
+        try:
+            precheck(argv)
+        except ConfigError as e:
+            print(f"crilx: error: {e}", file=sys.stderr)
+            sys.exit(2)
+    _app()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,62 @@
+# Root config. Choose a method with +method=NAME (finetune, rehearsal, dgr, tdgr, cril, joint);
+# budgets come from preset=smoke|quick|paper (quick is the default).
+defaults:
+  - crilx_schema
+  - policy: cnn
+  - replay: finetune
+  - generator: null
+  - predictor: null
+  - task_sequence: metaworld10
+  - logger: wandb
+  - _self_
+  - preset: quick
+
+seed: 0
+device: auto            # auto | cpu | cuda
+threads: 0              # torch intra-op threads; 0 = leave torch's default
+sweep: ${preset.name}   # runs are written to ${out_root}/<sweep>/<method>/seed=<seed>
+out_root: multirun
+progress: true
+
+data:
+  root: ${oc.env:CRILX_DATA,${oc.env:HOME}/.cache/crilx/demos}
+  seed: 0               # demonstration seed, shared by every run seed so a sweep collects once
+  train_episodes: 20
+  heldout_episodes: 5
+  split_seed: 0
+  workers: 2
+  env:
+    settle_steps: 20
+    frame_size: 64
+    camera: topview
+    shadows: false
+    reflections: false
+
+train:
+  steps: 1500           # policy optimisation steps per task
+  batch_size: 64
+  lr: 1.0e-3
+  curve_every: 100      # held-out accuracy on all learned tasks every K steps (forgetting curve)
+
+budget:                 # generative-replay budgets; the preset sets them, components read them
+  generator_steps: 1000
+  generator_batch: 32
+  predictor_steps: 1000
+  predictor_batch: 64
+  video_steps: 1000
+  video_batch: 8
+
+eval:
+  episodes: 10          # closed-loop rollouts per learned task after each task; 0 turns them off
+  workers: 2
+  seed: 1000            # evaluation resets are drawn apart from the demonstrations'
+  gifs: true
+
+hydra:
+  run:
+    dir: ${out_root}/${sweep}/${method.name}/seed=${seed}
+  sweep:
+    dir: ${out_root}/${sweep}
+    subdir: ${method.name}/seed=${seed}
+  job:
+    chdir: false

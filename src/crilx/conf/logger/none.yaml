@@ -1,0 +1,2 @@
+# Local files only (metrics.jsonl, results.json).
+name: none

@@ -1,0 +1,6 @@
+# @package _global_
+defaults:
+  - override /replay: joint
+
+method:
+  name: joint

@@ -1,0 +1,22 @@
+# @package _global_
+# The paper's scale: 10 tasks, 100 demonstrations each, batch 1024; meant for a GPU.
+preset:
+  name: paper
+task_sequence:
+  limit: null
+data:
+  train_episodes: 100
+  heldout_episodes: 10
+train:
+  steps: 20000          # about 800 epochs over a task's ~5000 frames plus its replay, at batch 1024
+  batch_size: 1024
+  curve_every: 1000
+budget:
+  generator_steps: 20000
+  generator_batch: 64
+  predictor_steps: 20000
+  predictor_batch: 256
+  video_steps: 20000
+  video_batch: 16
+eval:
+  episodes: 20

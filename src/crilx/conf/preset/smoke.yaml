@@ -1,0 +1,22 @@
+# @package _global_
+# Tiny budgets for tests and CI: 2 tasks, 3 training demonstrations each; well under a minute per method on 2 cores.
+preset:
+  name: smoke
+task_sequence:
+  limit: 2
+data:
+  train_episodes: 3
+  heldout_episodes: 2
+train:
+  steps: 60
+  batch_size: 32
+  curve_every: 20
+budget:
+  generator_steps: 40
+  generator_batch: 16
+  predictor_steps: 40
+  predictor_batch: 32
+  video_steps: 20
+  video_batch: 4
+eval:
+  episodes: 2

@@ -1,0 +1,180 @@
+"""The continual loop (Algorithm 1 of the paper), readable top to bottom and blind to which method runs.
+
+For each stage: take the stage's real data from the stream, ask the strategy for
+replay of earlier tasks, train the policy on the mix, let the strategy update its
+models on the same mix, evaluate every learned task, checkpoint, drop the data.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+import torch
+
+from crilx.eval.evaluator import Evaluator
+from crilx.loggers import RunLogger
+from crilx.replay.base import ReplayStrategy, StageContext
+from crilx.stream import TaskStream
+from crilx.train.policy_trainer import PolicyTrainer
+from crilx.trajectories import Trajectories
+
+
+@dataclass
+class Stage:
+    index: int
+    tasks: list[int]  # trained in this stage
+    learned: list[int]  # evaluated after it
+
+
+def plan_stages(num_tasks: int, offline: bool) -> list[Stage]:
+    """One stage per task, or a single stage over all tasks for an offline (joint) model."""
+    if offline:
+        every = list(range(num_tasks))
+        return [Stage(0, every, every)]
+    return [Stage(t, [t], list(range(t + 1))) for t in range(num_tasks)]
+
+
+@dataclass
+class RunState:
+    """What results.json reports, grown stage by stage and saved in every checkpoint."""
+
+    accuracy: list[list[float | None]] = field(default_factory=list)
+    success: list[list[float | None]] | None = None
+    curve: list[dict[str, Any]] = field(default_factory=list)
+    task_boundaries: list[int] = field(default_factory=list)
+    timings: dict[str, float] = field(default_factory=dict)
+    stage_timings: list[dict[str, float]] = field(default_factory=list)
+    replay_stats: list[dict[str, Any]] = field(default_factory=list)
+    global_step: int = 0
+    stages_done: int = 0
+
+
+@dataclass
+class Budget:
+    steps: int
+    batch_size: int
+    curve_every: int
+
+
+@dataclass
+class LoopParts:
+    task_names: list[str]
+    stream: TaskStream
+    trainer: PolicyTrainer
+    strategy: ReplayStrategy
+    evaluator: Evaluator
+    logger: RunLogger
+    budget: Budget
+    device: torch.device
+    seed: int
+    run_dir: Path
+    progress: bool = False
+
+
+class _Clock:
+    def __init__(self, timings: dict[str, float]) -> None:
+        self.timings = timings
+
+    def __call__(self, phase: str):
+        clock = self
+
+        class _T:
+            def __enter__(self):
+                self.t = time.perf_counter()
+
+            def __exit__(self, *exc):
+                clock.timings[phase] = clock.timings.get(phase, 0.0) + time.perf_counter() - self.t
+
+        return _T()
+
+
+def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[RunState], None]) -> RunState:
+    n = len(parts.task_names)
+    for stage in plan_stages(n, parts.strategy.offline)[state.stages_done :]:
+        stage_t: dict[str, float] = {}
+        clock = _Clock(stage_t)
+        ctx = StageContext(
+            stage=stage.index,
+            tasks=stage.tasks,
+            task_names=parts.task_names,
+            num_tasks=n,
+            policy=parts.trainer.policy,
+            device=parts.device,
+            seed=parts.seed * 1000 + stage.index,
+            diag_dir=parts.run_dir / "replay" / f"task{stage.index + 1}",
+            progress=parts.progress,
+            log=lambda rec, s=stage.index: parts.logger.log({"stage": s, **rec}),
+            heldout=lambda j: parts.stream.heldout(j, phase="diagnostics"),
+        )
+        parts.stream.begin_stage(stage.index, stage.tasks)
+        with clock("data"):
+            real = Trajectories.concat([parts.stream.training(j) for j in stage.tasks])
+        with clock("replay_generate"):
+            replay = parts.strategy.before_task(ctx)
+        parts.stream.record_replay(replay, parts.strategy.keeps_real_data)
+        state.replay_stats.append(_replay_stats(stage.index, real, replay))
+        mixed = Trajectories.concat([real, replay])
+
+        state.task_boundaries.append(state.global_step)
+        curve_point = _curve_recorder(parts, state, stage)
+        with clock("policy_train"):
+            fit = parts.trainer.fit(
+                mixed, parts.budget.steps, parts.budget.batch_size, on_step=curve_point,
+                progress=parts.progress, desc=f"policy {_label(parts, stage)}",
+            )
+        state.global_step += parts.budget.steps
+        with clock("replay_update"):
+            parts.strategy.after_task(ctx, real, replay)
+        with clock("eval_accuracy"):
+            row = parts.evaluator.accuracy_row(parts.trainer.policy, stage.learned, n)
+        with clock("eval_success"):
+            srow = parts.evaluator.success_row(parts.trainer.policy, stage.learned, n, parts.run_dir, stage.index)
+        state.accuracy.append(row)
+        if srow is not None:
+            state.success = (state.success or []) + [srow]
+        for k, v in stage_t.items():
+            state.timings[k] = state.timings.get(k, 0.0) + v
+        state.stage_timings.append(stage_t)
+        state.stages_done += 1
+        parts.logger.log({"event": "stage_done", "stage": stage.index, "accuracy": row, "success": srow,
+                          "policy_loss": fit["final_loss"], **{f"time_{k}": v for k, v in stage_t.items()}})
+        on_stage_done(state)
+        del real, replay, mixed
+    return state
+
+
+def _label(parts: LoopParts, stage: Stage) -> str:
+    names = [parts.task_names[j] for j in stage.tasks]
+    return names[0] if len(names) == 1 else f"{len(names)} tasks"
+
+
+def _curve_recorder(parts: LoopParts, state: RunState, stage: Stage) -> Callable[[int, float], None]:
+    every, last = parts.budget.curve_every, parts.budget.steps - 1
+    n = len(parts.task_names)
+
+    def record(step: int, loss: float) -> None:
+        if (step + 1) % every and step != last:
+            return
+        row = parts.evaluator.accuracy_row(parts.trainer.policy, stage.learned, n)
+        learned = [row[j] for j in stage.learned]
+        point = {"step": state.global_step + step + 1, "task": stage.index, "accuracy": sum(learned) / len(learned),
+                 "per_task": row, "loss": loss}
+        state.curve.append(point)
+        parts.logger.log({"event": "curve", "step": point["step"], "curve_accuracy": point["accuracy"], "loss": loss})
+
+    return record
+
+
+def _replay_stats(stage: int, real: Trajectories, replay: Trajectories) -> dict[str, Any]:
+    """Action histograms of real and replayed data: a cheap measure of replay quality."""
+    import numpy as np
+
+    def hist(t: Trajectories) -> list[int]:
+        return np.bincount(t.actions, minlength=7).tolist() if t.num_frames else [0] * 7
+
+    return {"stage": stage, "real_actions": hist(real), "replay_actions": hist(replay),
+            "replay_episodes": replay.num_episodes, "replay_frames": replay.num_frames,
+            "replay_mean_len": float(replay.lengths.mean()) if replay.num_episodes else None}

@@ -1,0 +1,100 @@
+"""After each stage: held-out accuracy of every learned task (a row of R) and closed-loop success (a row of S)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+import torch
+from tqdm.auto import tqdm
+
+from crilx.eval.accuracy import action_accuracy
+from crilx.eval.success import RolloutJob, eval_seeds, run_expert_job, run_policy, save_gif
+from crilx.stream import TaskStream
+from crilx.trajectories import Trajectories
+
+
+class Evaluator:
+    """Evaluation may read every task (the protocol restricts training, not testing)."""
+
+    def __init__(
+        self,
+        stream: TaskStream,
+        task_names: list[str],
+        device: torch.device,
+        episodes: int = 0,
+        eval_seed: int = 1000,
+        make_env: Callable[[str], Any | None] | None = None,
+        make_expert: Callable[[str], Any | None] | None = None,
+        step_cap: Callable[[str], int] | None = None,
+        gifs: bool = True,
+        progress: bool = False,
+        log: Callable[[dict], None] | None = None,
+    ) -> None:
+        self.stream = stream
+        self.task_names = task_names
+        self.device = device
+        self.episodes = episodes
+        self.eval_seed = eval_seed
+        self.make_env = make_env
+        self.make_expert = make_expert
+        self.step_cap = step_cap
+        self.gifs = gifs
+        self.progress = progress
+        self.log = log or (lambda d: None)
+        self._heldout: dict[int, Trajectories] = {}
+        self._envs: dict[int, Any] = {}
+        self.expert_success: list[float | None] = [None] * len(task_names)
+
+    # -- R ------------------------------------------------------------------
+    def heldout(self, task: int) -> Trajectories:
+        if task not in self._heldout:
+            self._heldout[task] = self.stream.heldout(task, phase="eval")
+        return self._heldout[task]
+
+    def accuracy_row(self, policy: torch.nn.Module, learned: list[int], n: int) -> list[float | None]:
+        row: list[float | None] = [None] * n
+        for j in learned:
+            row[j] = action_accuracy(policy, self.heldout(j), self.device)
+        return row
+
+    # -- S ------------------------------------------------------------------
+    @property
+    def has_simulator(self) -> bool:
+        return self.episodes > 0 and self.make_env is not None and self._env(0) is not None
+
+    def _env(self, task: int) -> Any | None:
+        if task not in self._envs:
+            self._envs[task] = self.make_env(self.task_names[task]) if self.make_env else None
+        return self._envs[task]
+
+    def _job(self, task: int) -> RolloutJob:
+        name = self.task_names[task]
+        cap = self.step_cap(name) if self.step_cap else 100
+        return RolloutJob(name, eval_seeds(self.eval_seed, name, self.episodes), cap)
+
+    def success_row(
+        self, policy: torch.nn.Module, learned: list[int], n: int, run_dir: Path, stage: int
+    ) -> list[float | None] | None:
+        if not self.has_simulator:
+            return None
+        row: list[float | None] = [None] * n
+        for j in tqdm(learned, desc="rollouts", disable=not self.progress, leave=False):
+            env, job = self._env(j), self._job(j)
+            episodes = run_policy(env, policy, self.device, job)
+            row[j] = float(np.mean([e.success for e in episodes]))
+            if self.expert_success[j] is None and self.make_expert is not None:
+                expert = self.make_expert(job.task)
+                if expert is not None:
+                    self.expert_success[j] = float(np.mean([e.success for e in run_expert_job(env, expert, job)]))
+            if self.gifs:
+                path = save_gif(run_dir / "rollouts" / f"stage{stage + 1}_{job.task}.gif", episodes[0].frames)
+                self.log({"event": "rollout_gif", "stage": stage, "task": job.task, "path": str(path)})
+        return row
+
+    def close(self) -> None:
+        for env in self._envs.values():
+            if env is not None:
+                env.close()
+        self._envs.clear()

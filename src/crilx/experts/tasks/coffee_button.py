@@ -1,0 +1,34 @@
+"""coffee-button-v3: press the coffee machine's button (it faces the robot, -y) in by at least 1 cm."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from crilx.experts.base import EXPERTS
+from crilx.experts.waypoint import Waypoint, WaypointExpert
+from crilx.sim.env import DiscreteEnv
+
+# the +y finger plate's outer face lies this far ahead of the tool-centre point (gripper at effort 0)
+FINGER_FACE_Y = 0.054
+# the button's front face relative to the machine body (coffeemachine.xml, site buttonStart)
+BUTTON_FROM_MACHINE = np.array([0.0, -0.22, 0.3])
+
+
+@EXPERTS.register("coffee-button-v3")
+@dataclass
+class CoffeeButtonExpert(WaypointExpert):
+    """Line up in x, rise to the button's height, then advance along +y until the button gives.
+
+    z is fixed before y so that the fingers never sweep into the machine's lower front;
+    the press target lies 2.5 cm past the button's rest position (its travel is 3 cm),
+    beyond the 1 cm Meta-World needs, so success comes before the last waypoint.
+    """
+
+    version: str = "1"
+
+    def plan(self, env: DiscreteEnv) -> list[Waypoint]:
+        button = np.asarray(env.unwrapped.obj_init_pos, np.float64) + BUTTON_FROM_MACHINE
+        press = button + np.array([0.0, 0.025 - FINGER_FACE_Y, 0.0])
+        return [Waypoint(lambda e: press, order="xzy")]

@@ -1,0 +1,191 @@
+"""push-v3: slide the puck to the goal with the (open, effort-0) fingers, one axis at a time.
+
+With zero gripper effort the two finger plates stand 10 cm apart along y, so an
+object cannot be grasped; it is pushed instead. A push along x uses the narrow
+x-facing edge of the +y finger centred on the object; a push along +y uses that
+finger's flat outer face. Every decision re-reads the object, so the expert
+re-aims as the object drifts, and it travels between push poses on paths that
+keep both fingers clear of the object (lifting over it only when no flat path is
+free). The tool-centre point moves on a 1 cm lattice (one unit move each), which
+is why aims use a tolerance a little over half a centimetre.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from crilx.experts.base import EXPERTS
+from crilx.sim.actions import STOP
+from crilx.sim.env import DiscreteEnv
+
+STEP = 0.01  # mocap travel of one unit move
+
+# finger plates relative to the tool-centre point (Sawyer gripper at effort 0)
+FINGER_OFFSET_Y = 0.05
+FINGER_HALF_X = 0.015
+FINGER_HALF_Y = 0.004
+
+
+def _move(axis: int, sign: float) -> int:
+    return 1 + 2 * axis + (0 if sign > 0 else 1)
+
+
+def _finger_boxes(x: float, y: float) -> list[tuple[float, float, float, float]]:
+    """(x0, x1, y0, y1) of both finger plates for a tool-centre point at (x, y)."""
+    return [
+        (x - FINGER_HALF_X, x + FINGER_HALF_X, y + s * FINGER_OFFSET_Y - FINGER_HALF_Y, y + s * FINGER_OFFSET_Y + FINGER_HALF_Y)
+        for s in (1.0, -1.0)
+    ]
+
+
+def _touches(tcp: np.ndarray, obj: np.ndarray, clearance: float) -> bool:
+    """Whether a finger plate comes within `clearance` of the object's centre (per axis) with the tcp at `tcp` (xy)."""
+    return any(
+        x0 < obj[0] + clearance and x1 > obj[0] - clearance and y0 < obj[1] + clearance and y1 > obj[1] - clearance
+        for x0, x1, y0, y1 in _finger_boxes(*tcp)
+    )
+
+
+def _path_hits(points: list[np.ndarray], obj: np.ndarray, clearance: float) -> bool:
+    """Whether the fingers touch the object anywhere along the path after its start, sampled every half step.
+
+    The start is left out so that a path may lead away from an object being pushed;
+    half-step samples cannot skip over the object, which is wider than a step.
+    """
+    for a, b in zip(points, points[1:]):
+        n = max(1, int(np.ceil(np.max(np.abs(b - a)) / (STEP / 2))))
+        if any(_touches(a + (b - a) * k / n, obj, clearance) for k in range(1, n + 1)):
+            return True
+    return False
+
+
+@dataclass(frozen=True)
+class PushPose:
+    """Where the tcp must stand to push the object along `axis` in direction `sign`, and the push itself."""
+
+    axis: int
+    sign: float
+    contact: np.ndarray  # tcp xy touching the object
+    ready: np.ndarray  # tcp xy a little behind contact, clear of the object
+
+
+@dataclass
+class SlidingPushExpert:
+    """Push a resting object to a goal on the table: first along x, then along +y, re-aiming every move.
+
+    Subclasses say where the object and the goal are. `start_tol` and `done_tol` give the
+    per-axis hysteresis: an axis is pushed once its error exceeds `start_tol` and until it
+    is under `done_tol`, so a little drift on the other axis does not restart a push.
+    """
+
+    version: str = "1"
+    object_radius: float = 0.02
+    push_z: float = 0.011  # tcp height while pushing (the fingertips 1 cm above the table)
+    clear_z: float = 0.06  # tcp height at which the fingers pass over the object
+    clearance: float = 0.024  # object half-width plus a margin, for path checks
+    aim_tol: float = 0.006
+    start_tol: float = 0.02
+    done_tol: float = 0.008
+
+    def object_xy(self, env: DiscreteEnv) -> np.ndarray:
+        raise NotImplementedError
+
+    def goal_xy(self, env: DiscreteEnv) -> np.ndarray:
+        raise NotImplementedError
+
+    def reset(self, env: DiscreteEnv) -> None:
+        self._axis: int | None = None
+
+    # -- decisions --------------------------------------------------------------
+    def act(self, env: DiscreteEnv, frame: np.ndarray) -> int:
+        obj, goal, tcp = self.object_xy(env), self.goal_xy(env), env.tcp
+        pose = self._pose(obj, goal)
+        if pose is None:
+            return STOP
+        if self._in_contact_zone(tcp, obj, pose):
+            return self._push(tcp, pose)
+        return self._travel(tcp, obj, pose)
+
+    def _pose(self, obj: np.ndarray, goal: np.ndarray) -> PushPose | None:
+        err = goal - obj
+        if self._axis is not None and abs(err[self._axis]) < self.done_tol:
+            self._axis = None
+        if self._axis is None:
+            pending = [a for a in (0, 1) if abs(err[a]) > self.start_tol]
+            if not pending:
+                return None
+            self._axis = pending[0]
+        axis = self._axis
+        sign = float(np.sign(err[axis]))
+        finger_to_centre = self.object_radius + (FINGER_HALF_X if axis == 0 else FINGER_HALF_Y)
+        contact = obj.copy()
+        if axis == 0:  # the +y finger's edge, centred on the object in y
+            contact[0] -= sign * finger_to_centre
+            contact[1] -= FINGER_OFFSET_Y
+        else:  # the +y finger's outer face, centred on the object in x
+            contact[1] -= sign * (finger_to_centre + FINGER_OFFSET_Y)
+        ready = contact.copy()
+        ready[axis] -= sign * (STEP + 0.005)
+        return PushPose(axis, sign, contact, ready)
+
+    def _in_contact_zone(self, tcp: np.ndarray, obj: np.ndarray, pose: PushPose) -> bool:
+        """Low, roughly aligned and behind the object along the push axis."""
+        other = 1 - pose.axis
+        behind = pose.sign * (pose.contact[pose.axis] - tcp[pose.axis]) >= -0.015
+        aligned = abs(tcp[other] - pose.contact[other]) <= 0.016
+        return bool(abs(tcp[2] - self.push_z) <= self.aim_tol and behind and aligned)
+
+    def _push(self, tcp: np.ndarray, pose: PushPose) -> int:
+        other = 1 - pose.axis
+        off = pose.contact[other] - tcp[other]
+        if abs(off) > self.aim_tol:
+            return _move(other, off)
+        return _move(pose.axis, pose.sign)
+
+    def _travel(self, tcp: np.ndarray, obj: np.ndarray, pose: PushPose) -> int:
+        target = pose.ready
+        here = tcp[:2]
+        err = target - here
+        if np.all(np.abs(err) <= self.aim_tol):
+            return _move(2, self.push_z - tcp[2])
+        if tcp[2] >= self.clear_z - self.aim_tol:
+            return _move(0, err[0]) if abs(err[0]) > self.aim_tol else _move(1, err[1])
+        for path in self._flat_paths(here, target):
+            if not _path_hits(path, obj, self.clearance):
+                step = path[1] - path[0]
+                axis = int(np.argmax(np.abs(step)))
+                return _move(axis, step[axis])
+        return _move(2, 1.0)
+
+    def _flat_paths(self, here: np.ndarray, target: np.ndarray) -> list[list[np.ndarray]]:
+        """Axis-aligned paths from here to target: L-shapes, then L-shapes after backing off 1-2 cm."""
+        paths: list[list[np.ndarray]] = []
+        for first in (0, 1):
+            corner = here.copy()
+            corner[first] = target[first]
+            paths.append([here, corner, target])
+        for back in (STEP, 2 * STEP):
+            for axis in (0, 1):
+                for sign in (-1.0, 1.0):
+                    start = here.copy()
+                    start[axis] += sign * back
+                    corner = start.copy()
+                    corner[1 - axis] = target[1 - axis]
+                    paths.append([here, start, corner, target])
+        return [[p for i, p in enumerate(path) if i == 0 or np.any(np.abs(p - path[i - 1]) > self.aim_tol)] for path in paths]
+
+
+@EXPERTS.register("push-v3")
+@dataclass
+class PushExpert(SlidingPushExpert):
+    """The puck (a 2 cm-radius disc) to the goal within 5 cm; the goal lies 10-30 cm further along +y."""
+
+    version: str = "1"
+
+    def object_xy(self, env: DiscreteEnv) -> np.ndarray:
+        return np.asarray(env.unwrapped._get_pos_objects()[:2], np.float64)
+
+    def goal_xy(self, env: DiscreteEnv) -> np.ndarray:
+        return np.asarray(env.unwrapped._target_pos[:2], np.float64)

@@ -1,0 +1,35 @@
+"""window-open-v3: slide the window open along +x by pushing its handle bar."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from crilx.experts.base import EXPERTS
+from crilx.experts.waypoint import Waypoint, WaypointExpert
+from crilx.sim.env import DiscreteEnv
+
+LEFT_FINGER_Y = 0.05  # the +y finger plate's centre relative to the tool-centre point (gripper at effort 0)
+# the vertical handle bar relative to the window body at rest (window_horiz.xml)
+BAR_FROM_WINDOW = np.array([-0.014, -0.095, 0.0])
+STANDOFF = 0.033  # finger centre to bar axis before the push: bar radius, finger half-width, 1 cm margin
+TRAVEL = 0.2  # the sash's full slide; Meta-World wants at least 19 cm of it
+
+
+@EXPERTS.register("window-open-v3")
+@dataclass
+class WindowOpenExpert(WaypointExpert):
+    """Bring the +y finger beside the bar's -x side (x first, far from the window), then push +x to the stop.
+
+    The other finger and the palm stay on the robot's side of the bar, clear of the frame;
+    the tcp sits 4 cm under the bar's middle so the finger plate covers the bar's length.
+    """
+
+    version: str = "1"
+
+    def plan(self, env: DiscreteEnv) -> list[Waypoint]:
+        bar = np.asarray(env.unwrapped.obj_init_pos, np.float64) + BAR_FROM_WINDOW
+        start = np.array([bar[0] - STANDOFF, bar[1] - LEFT_FINGER_Y, bar[2] - 0.04])
+        end = start + np.array([TRAVEL + 0.01, 0.0, 0.0])
+        return [Waypoint(lambda e: start, order="xyz"), Waypoint(lambda e: end, order="x")]

@@ -1,0 +1,126 @@
+"""DCGAN-shaped 64x64 building blocks shared by every image model.
+
+The paper's generator, critic, VAE and predictor are all the same ladder of
+4x4 stride-2 convolutions (64 -> 32 -> 16 -> 8 -> 4) with channels doubling from a
+base width; writing it once keeps every model's shape in step with the paper.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TypeVar
+
+import torch
+from torch import nn
+
+IMAGE_SIZE = 64
+NORMS = ("batch", "layer", "none")
+T = TypeVar("T")
+M = TypeVar("M", bound=nn.Module)
+
+
+def _norm(kind: str, channels: int) -> nn.Module:
+    """Batch norm for generators; layer norm (one group over C, H, W per sample) for a WGAN-GP critic,
+    whose gradient penalty is defined per sample and so must not mix samples through batch statistics."""
+    if kind == "batch":
+        return nn.BatchNorm2d(channels)
+    if kind == "layer":
+        return nn.GroupNorm(1, channels)
+    if kind == "none":
+        return nn.Identity()
+    raise ValueError(f"unknown norm '{kind}'; known: {', '.join(NORMS)}")
+
+
+class DCGANDecoder(nn.Module):
+    """A vector to a 64x64 image: ConvTranspose 4x4 from 1x1 to 4x4 with 8*base channels, then
+    halving channels while doubling resolution up to `out_channels` at 64x64.
+
+    forward: (B, in_dim) -> (B, out_channels, 64, 64); tanh in [-1, 1] unless `out_activation` is False.
+    """
+
+    def __init__(
+        self, in_dim: int, base: int = 64, out_channels: int = 3, norm: str = "batch", out_activation: bool = True
+    ) -> None:
+        super().__init__()
+        chans = [base * 8, base * 4, base * 2, base]
+        layers: list[nn.Module] = [
+            nn.ConvTranspose2d(in_dim, chans[0], 4, 1, 0, bias=norm == "none"),
+            _norm(norm, chans[0]),
+            nn.ReLU(True),
+        ]
+        for cin, cout in zip(chans[:-1], chans[1:], strict=False):
+            layers += [nn.ConvTranspose2d(cin, cout, 4, 2, 1, bias=norm == "none"), _norm(norm, cout), nn.ReLU(True)]
+        layers.append(nn.ConvTranspose2d(chans[-1], out_channels, 4, 2, 1))
+        if out_activation:
+            layers.append(nn.Tanh())
+        self.net = nn.Sequential(*layers)
+        self.in_dim = in_dim
+
+    def forward(self, code: torch.Tensor) -> torch.Tensor:
+        return self.net(code.view(code.shape[0], self.in_dim, 1, 1))
+
+
+class DCGANEncoder(nn.Module):
+    """A 64x64 image to features: 4x4 stride-2 convs with LeakyReLU 0.2 from `base` channels doubling to
+    8*base at 4x4 (no norm on the first layer, as in DCGAN).
+
+    forward: (B, in_channels, 64, 64) -> (B, 8*base, 4, 4); `feature_dim` says 8*base*16 once flattened.
+    """
+
+    def __init__(self, in_channels: int = 3, base: int = 64, norm: str = "batch") -> None:
+        super().__init__()
+        chans = [base, base * 2, base * 4, base * 8]
+        layers: list[nn.Module] = [nn.Conv2d(in_channels, chans[0], 4, 2, 1), nn.LeakyReLU(0.2, True)]
+        for cin, cout in zip(chans[:-1], chans[1:], strict=False):
+            layers += [nn.Conv2d(cin, cout, 4, 2, 1, bias=norm == "none"), _norm(norm, cout), nn.LeakyReLU(0.2, True)]
+        self.net = nn.Sequential(*layers)
+        self.out_channels = chans[-1]
+        self.feature_dim = chans[-1] * 4 * 4
+
+    def forward(self, images: torch.Tensor) -> torch.Tensor:
+        return self.net(images)
+
+
+def dcgan_init(module: nn.Module) -> None:
+    """DCGAN's initialisation (N(0, 0.02) convs, linears and embeddings, N(1, 0.02) norm scales), which its published
+    learning rate and betas were tuned for; apply with `model.apply(dcgan_init)`."""
+    if isinstance(module, (nn.Conv2d, nn.ConvTranspose2d, nn.Linear)):
+        nn.init.normal_(module.weight, 0.0, 0.02)
+        if module.bias is not None:
+            nn.init.zeros_(module.bias)
+    elif isinstance(module, nn.Embedding):
+        nn.init.normal_(module.weight, 0.0, 0.02)
+    elif isinstance(module, (nn.BatchNorm2d, nn.GroupNorm)) and module.weight is not None:
+        nn.init.normal_(module.weight, 1.0, 0.02)
+        nn.init.zeros_(module.bias)
+
+
+def dcgan_initialised(module: M) -> M:
+    """`module` with `dcgan_init` applied to every layer, for use inside `seeded`."""
+    module.apply(dcgan_init)
+    return module
+
+
+def one_hot(ids: torch.Tensor, num: int) -> torch.Tensor:
+    """(B,) int -> (B, num) float one-hot on the same device."""
+    return nn.functional.one_hot(ids.long(), num).float()
+
+
+def num_bytes(*modules: nn.Module) -> int:
+    """Bytes of parameters and buffers (batch-norm statistics included) of the given modules."""
+    return int(sum(t.numel() * t.element_size() for m in modules for t in [*m.parameters(), *m.buffers()]))
+
+
+def seeded(seed: int, build: Callable[[], T]) -> T:
+    """Build modules under `seed` without disturbing the caller's global RNG, so that a
+    model's initial weights depend on its own seed alone."""
+    with torch.random.fork_rng(devices=[]):
+        torch.manual_seed(seed)
+        return build()
+
+
+def make_generator(device: torch.device, seed: int) -> torch.Generator:
+    """A torch RNG on `device` for batch indices and noise, whose state a model saves to resume exactly."""
+    gen = torch.Generator(device=device)
+    gen.manual_seed(seed)
+    return gen

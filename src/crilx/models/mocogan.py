@@ -1,0 +1,362 @@
+"""MoCoGAN, the trajectory-DGR baseline's generator: task-conditioned videos of whole demonstrations.
+
+Choices, and why:
+
+- Loss: WGAN-GP (lambda 10, n_critic critic updates per generator update) on both critics,
+  rather than MoCoGAN's original GAN loss, so that the baseline shares the loss, learning rate and
+  penalty of the first-frame WGAN-GP that CRIL uses; the methods then differ in what they
+  generate, not in how their GANs are trained. The generator loss is the sum of the image and
+  video critics' scores, as MoCoGAN sums its two adversarial terms.
+- Task conditioning: the task one-hot enters the frame generator and the motion GRU at every
+  step, and both critics score "real for this task" through a projection head (see
+  `mocogan_nets`). Generated trajectories therefore belong to the task they were asked for,
+  with no sorting step.
+- Variable lengths (23 to 124 frames): the video critic trains on contiguous clips of
+  `clip_len` frames (16, as in MoCoGAN) starting at a uniformly random frame of a uniformly
+  random demonstration; one GRU step is one decision step (no time subsampling), so a trajectory
+  of any requested length is drawn by unrolling the GRU that many steps and has the real
+  per-step dynamics the policy will label. A demonstration shorter than a clip is padded by
+  repeating its last frame (the scene at rest after the stop action). The image critic sees one
+  frame drawn uniformly from anywhere in the same demonstration, so whole trajectories, not only
+  their first 16 steps, shape every frame. Lengths to generate are the caller's to choose.
+- Budget: one `fit` step is one critic update (both critics on one batch); the generator is
+  updated after every `n_critic`-th step, counted across calls, so `steps` compares directly
+  with the first-frame WGAN-GP's critic steps.
+- Sampling uses the generator's batch-norm running statistics (eval mode), so a generated
+  trajectory does not depend on what else is in the batch.
+"""
+
+from __future__ import annotations
+
+import copy
+import time
+from collections import defaultdict
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import torch
+from torch import nn
+from tqdm.auto import tqdm
+
+from crilx.models.convert import float_to_uint8, frames_to_device, uint8_to_float
+from crilx.models.dcgan import num_bytes
+from crilx.models.mocogan_nets import MIN_CLIP_LEN, ImageCritic, VideoCritic, VideoGenerator
+from crilx.models.registry import GENERATORS
+from crilx.train.guard import DivergenceGuard
+from crilx.trajectories import Trajectories
+
+
+@dataclass(frozen=True)
+class MoCoGANConfig:
+    """Hyperparameters; defaults follow MoCoGAN (codes, clip length) and the paper's WGAN-GP (lr, lambda)."""
+
+    clip_len: int = 16
+    """frames per clip the video critic sees (at least 13: its 3D convolutions take 12)"""
+    dim_content: int = 50
+    """content code, drawn once per trajectory"""
+    dim_motion: int = 10
+    """motion code per step (GRU hidden size, and its per-step noise size)"""
+    gen_base: int = 64
+    """frame generator width: 8x this at 4x4, halving to this at 32x32"""
+    critic_base: int = 64
+    """width of both critics: this at 32x32, doubling to 8x at 4x4"""
+    lr: float = 2e-4
+    betas: tuple[float, float] = (0.5, 0.9)
+    gp_lambda: float = 10.0
+    n_critic: int = 5
+    log_every: int = 100
+    """steps between calls of `fit`'s `log`"""
+    render_chunk: int = 512
+    """frames rendered per generator forward when sampling (bounds memory for long trajectories)"""
+    snapshot_every: int = 100
+    """good updates between the divergence guard's snapshots"""
+    max_retries: int = 3
+    """rollbacks (each halving the learning rates) before training gives up"""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "betas", tuple(float(b) for b in self.betas))
+        if self.clip_len < MIN_CLIP_LEN:
+            raise ValueError(f"clip_len must be at least {MIN_CLIP_LEN}, got {self.clip_len}")
+        if self.n_critic < 1 or self.log_every < 1 or self.render_chunk < 1:
+            raise ValueError("n_critic, log_every and render_chunk must be positive")
+
+
+class EpisodeBank:
+    """Demonstrations resident on the device as one uint8 tensor, with clips and frames gathered by index.
+
+    All randomness comes from the caller's generator and all indexing happens on the device, so
+    feeding a batch costs a few kernel launches whatever the batch size.
+    """
+
+    def __init__(self, trajs: Trajectories, device: torch.device) -> None:
+        self.frames = frames_to_device(trajs.frames, device)  # (N, 64, 64, 3) uint8
+        self.starts = torch.as_tensor(trajs.episode_starts, device=device)  # (E,)
+        self.lengths = torch.as_tensor(trajs.lengths, device=device)  # (E,)
+        self.task = torch.as_tensor(trajs.task, device=device)  # (E,)
+        self.device = device
+
+    @property
+    def num_episodes(self) -> int:
+        return int(self.starts.shape[0])
+
+    def episodes(self, n: int, rng: torch.Generator) -> torch.Tensor:
+        """(n,) episode indices, uniform over episodes (the caller balances tasks by episode counts)."""
+        return torch.randint(self.num_episodes, (n,), device=self.device, generator=rng)
+
+    def clips(self, ep: torch.Tensor, length: int, rng: torch.Generator) -> torch.Tensor:
+        """ep (B,) -> (B, 3, length, 64, 64) float in [-1, 1]: contiguous clips from a random start,
+        past-the-end frames repeating the episode's last frame."""
+        lengths = self.lengths[ep]
+        span = (lengths - length + 1).clamp(min=1)
+        start = (torch.rand(ep.shape[0], device=self.device, generator=rng) * span).long()
+        offset = torch.minimum(start[:, None] + torch.arange(length, device=self.device), lengths[:, None] - 1)
+        index = (self.starts[ep][:, None] + offset).reshape(-1)
+        frames = uint8_to_float(self.frames[index])  # (B*length, 3, 64, 64)
+        return frames.view(ep.shape[0], length, 3, 64, 64).transpose(1, 2)
+
+    def frames_at(self, ep: torch.Tensor, rng: torch.Generator) -> torch.Tensor:
+        """ep (B,) -> (B, 3, 64, 64) float in [-1, 1]: one frame from anywhere in each episode."""
+        offset = (torch.rand(ep.shape[0], device=self.device, generator=rng) * self.lengths[ep]).long()
+        return uint8_to_float(self.frames[self.starts[ep] + offset])
+
+
+@GENERATORS.register("mocogan")
+class MoCoGAN:
+    """Task-conditioned video generator of whole trajectories (content code + GRU motion codes).
+
+    Built as `GENERATORS.build("mocogan", num_tasks=..., device=..., seed=..., **hyperparams)`, with
+    hyperparams the fields of `MoCoGANConfig`. `fit` continues training on every call, so a replay
+    strategy calls it after each task on the new task's demonstrations mixed with generated ones.
+    """
+
+    def __init__(self, num_tasks: int, device: torch.device | str = "cpu", seed: int = 0, **hyperparams) -> None:
+        if num_tasks < 1:
+            raise ValueError("num_tasks must be positive")
+        self.cfg = MoCoGANConfig(**hyperparams)
+        self.num_tasks = num_tasks
+        self.device = torch.device(device)
+        cfg = self.cfg
+        with torch.random.fork_rng(devices=[]):  # the same weights whatever the device, global RNG untouched
+            torch.manual_seed(seed)
+            self.generator = VideoGenerator(num_tasks, cfg.dim_content, cfg.dim_motion, cfg.gen_base)
+            self.image_critic = ImageCritic(num_tasks, cfg.critic_base)
+            self.video_critic = VideoCritic(num_tasks, cfg.critic_base)
+        for m in self._modules():
+            m.to(self.device)
+        self.opt_g = torch.optim.Adam(self.generator.parameters(), lr=cfg.lr, betas=cfg.betas)
+        critic_params = [*self.image_critic.parameters(), *self.video_critic.parameters()]
+        self.opt_d = torch.optim.Adam(critic_params, lr=cfg.lr, betas=cfg.betas)
+        train_seed, sample_seed = np.random.SeedSequence(seed).generate_state(2)
+        self._train_rng = torch.Generator(device=self.device).manual_seed(int(train_seed))
+        self._sample_rng = torch.Generator(device=self.device).manual_seed(int(sample_seed))
+        self._step = 0  # critic updates so far, across fit calls
+
+    # -- training ---------------------------------------------------------------
+    def fit(
+        self,
+        trajs: Trajectories,
+        steps: int,
+        batch_size: int,
+        progress: bool = False,
+        log: Callable[[dict], None] | None = None,
+    ) -> dict:
+        """Train `steps` critic updates (and every `n_critic`-th, a generator update) on `trajs`.
+
+        Returns the means over this call of the losses (`loss_critic`, `loss_generator`), the
+        critics' Wasserstein estimates and penalties, plus `clips_per_s` (real clips consumed by
+        critic updates per second of wall time, generator updates included) and `recoveries`.
+        """
+        if trajs.num_episodes == 0:
+            raise ValueError("fit needs at least one episode")
+        if trajs.task.min() < 0 or trajs.task.max() >= self.num_tasks:
+            raise ValueError(f"task ids must lie in [0, {self.num_tasks}), got {np.unique(trajs.task).tolist()}")
+        bank = EpisodeBank(trajs, self.device)
+        guard = DivergenceGuard(
+            "mocogan",
+            self._modules(),
+            [self.opt_g, self.opt_d],
+            snapshot_every=self.cfg.snapshot_every,
+            max_retries=self.cfg.max_retries,
+        )
+        for m in self._modules():
+            m.train()
+        total: dict[str, list[float]] = defaultdict(list)
+        window: dict[str, list[float]] = defaultdict(list)
+        t0 = time.perf_counter()
+        for i in tqdm(range(steps), disable=not progress, desc="mocogan", leave=False):
+            metrics = self._critic_step(bank, batch_size, guard)
+            self._step += 1
+            if self._step % self.cfg.n_critic == 0:
+                metrics.update(self._generator_step(bank, batch_size, guard))
+            for k, v in metrics.items():
+                total[k].append(v)
+                window[k].append(v)
+            if log is not None and (i + 1) % self.cfg.log_every == 0:
+                log({"step": self._step, **_means(window)})
+                window.clear()
+        seconds = time.perf_counter() - t0
+        return {
+            "steps": steps,
+            **_means(total),
+            "seconds": seconds,
+            "clips_per_s": steps * batch_size / seconds if seconds > 0 else float("nan"),
+            "recoveries": len(guard.recoveries),
+        }
+
+    def _critic_step(self, bank: EpisodeBank, batch: int, guard: DivergenceGuard) -> dict[str, float]:
+        rng, t = self._train_rng, self.cfg.clip_len
+        ep = bank.episodes(batch, rng)
+        task = bank.task[ep]
+        real_clips, real_frames = bank.clips(ep, t, rng), bank.frames_at(ep, rng)
+        with torch.no_grad():
+            fake_clips = self.generator.clips(task, t, rng)
+        fake_frames = self._one_frame_each(fake_clips)
+        w_img, gp_img = self._critic_terms(self.image_critic, real_frames, fake_frames, task)
+        w_vid, gp_vid = self._critic_terms(self.video_critic, real_clips, fake_clips, task)
+        loss = -(w_img + w_vid) + self.cfg.gp_lambda * (gp_img + gp_vid)
+        if not guard.check(loss, self._step):
+            return {}
+        self.opt_d.zero_grad(set_to_none=True)
+        loss.backward()
+        self.opt_d.step()
+        guard.step_done(self._step)
+        parts = {
+            "loss_critic": loss,
+            "wdist_image": w_img,
+            "wdist_video": w_vid,
+            "gp_image": gp_img,
+            "gp_video": gp_vid,
+        }
+        return {k: float(v.detach()) for k, v in parts.items()}
+
+    def _generator_step(self, bank: EpisodeBank, batch: int, guard: DivergenceGuard) -> dict[str, float]:
+        rng = self._train_rng
+        task = bank.task[bank.episodes(batch, rng)]
+        critics = [self.image_critic, self.video_critic]
+        _requires_grad(critics, False)  # no critic gradients wasted on the generator's update
+        try:
+            fake_clips = self.generator.clips(task, self.cfg.clip_len, rng)
+            fake_frames = self._one_frame_each(fake_clips)
+            loss = -(self.image_critic(fake_frames, task).mean() + self.video_critic(fake_clips, task).mean())
+            if not guard.check(loss, self._step):
+                return {}
+            self.opt_g.zero_grad(set_to_none=True)
+            loss.backward()
+            self.opt_g.step()
+        finally:
+            _requires_grad(critics, True)
+        guard.step_done(self._step)
+        return {"loss_generator": float(loss.detach())}
+
+    def _one_frame_each(self, clips: torch.Tensor) -> torch.Tensor:
+        """(B, 3, T, 64, 64) -> (B, 3, 64, 64): a random frame of each clip, the image critic's fakes."""
+        b, t = clips.shape[0], clips.shape[2]
+        pick = torch.randint(t, (b,), device=self.device, generator=self._train_rng)
+        return clips[torch.arange(b, device=self.device), :, pick]
+
+    def _critic_terms(
+        self, critic: nn.Module, real: torch.Tensor, fake: torch.Tensor, task: torch.Tensor
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """Wasserstein estimate E[D(real)] - E[D(fake)] and the gradient penalty on interpolates.
+
+        real, fake: (B, ...) with the same task labels (B,), so each interpolate has one task.
+        """
+        b = real.shape[0]
+        scores = critic(torch.cat([real, fake]), task.repeat(2))
+        wdist = scores[:b].mean() - scores[b:].mean()
+        alpha = torch.rand(b, *([1] * (real.dim() - 1)), device=self.device, generator=self._train_rng)
+        mix = (real + alpha * (fake - real)).requires_grad_(True)
+        (grad,) = torch.autograd.grad(critic(mix, task).sum(), mix, create_graph=True)
+        gp = ((grad.flatten(1).norm(dim=1) - 1.0) ** 2).mean()
+        return wdist, gp
+
+    # -- sampling ---------------------------------------------------------------
+    @torch.inference_mode()
+    def sample_trajectories(self, n: int, task_id: int, lengths: np.ndarray | Sequence[int]) -> list[np.ndarray]:
+        """n trajectories of task `task_id`; the i-th is (lengths[i], 64, 64, 3) uint8.
+
+        All n are unrolled together for the longest length and only the requested steps are rendered.
+        """
+        lengths = np.asarray(lengths, np.int64).reshape(-1)
+        if len(lengths) != n:
+            raise ValueError(f"need one length per trajectory: n={n}, got {len(lengths)} lengths")
+        if n and lengths.min() < 1:
+            raise ValueError("every length must be at least 1")
+        if not 0 <= task_id < self.num_tasks:
+            raise ValueError(f"task_id must lie in [0, {self.num_tasks}), got {task_id}")
+        if n == 0:
+            return []
+        was_training = self.generator.training
+        self.generator.eval()
+        try:
+            task = torch.full((n,), task_id, dtype=torch.long, device=self.device)
+            z = self.generator.latents(task, int(lengths.max()), self._sample_rng)  # (n, L, D)
+            steps = torch.arange(z.shape[1], device=self.device)
+            wanted = steps[None, :] < torch.as_tensor(lengths, device=self.device)[:, None]
+            z = z[wanted]  # (sum(lengths), D), trajectory by trajectory
+            frames = [float_to_uint8(self.generator.render(c)) for c in z.split(self.cfg.render_chunk)]
+            flat = torch.cat(frames).cpu().numpy()
+        finally:
+            self.generator.train(was_training)
+        return [np.ascontiguousarray(a) for a in np.split(flat, np.cumsum(lengths)[:-1])]
+
+    def sample(self, n: int, task_id: int) -> np.ndarray:
+        """(n, 64, 64, 3) uint8 first frames of task `task_id`, for diagnostics."""
+        trajs = self.sample_trajectories(n, task_id, np.ones(n, np.int64))
+        return np.concatenate(trajs) if trajs else np.zeros((0, 64, 64, 3), np.uint8)
+
+    # -- state ------------------------------------------------------------------
+    def state_dict(self) -> dict:
+        """Everything needed to resume exactly: weights, optimiser moments, both RNG streams, the step count.
+
+        A deep copy, so later training does not change a state already taken.
+        """
+        return copy.deepcopy(
+            {
+                "config": asdict(self.cfg),
+                "num_tasks": self.num_tasks,
+                "generator": self.generator.state_dict(),
+                "image_critic": self.image_critic.state_dict(),
+                "video_critic": self.video_critic.state_dict(),
+                "opt_g": self.opt_g.state_dict(),
+                "opt_d": self.opt_d.state_dict(),
+                "train_rng": self._train_rng.get_state(),
+                "sample_rng": self._sample_rng.get_state(),
+                "step": self._step,
+            }
+        )
+
+    def load_state_dict(self, state: dict) -> None:
+        config = MoCoGANConfig(**state["config"])
+        if config != self.cfg or state["num_tasks"] != self.num_tasks:
+            raise ValueError("state was saved by a MoCoGAN with other hyperparameters or task count")
+        self.generator.load_state_dict(state["generator"])
+        self.image_critic.load_state_dict(state["image_critic"])
+        self.video_critic.load_state_dict(state["video_critic"])
+        self.opt_g.load_state_dict(state["opt_g"])
+        self.opt_d.load_state_dict(state["opt_d"])
+        self._train_rng.set_state(state["train_rng"].cpu())
+        self._sample_rng.set_state(state["sample_rng"].cpu())
+        self._step = int(state["step"])
+
+    def memory_bytes(self) -> int:
+        """Bytes of the generator (motion GRU and frame generator, batch-norm statistics included).
+
+        Only the generator is needed to replay; the critics and optimiser states, kept here so that
+        training continues warm on the next task, could be dropped and rebuilt, so they are not counted.
+        """
+        return num_bytes(self.generator)
+
+    def _modules(self) -> list[nn.Module]:
+        return [self.generator, self.image_critic, self.video_critic]
+
+
+def _requires_grad(modules: list[nn.Module], flag: bool) -> None:
+    for m in modules:
+        for p in m.parameters():
+            p.requires_grad_(flag)
+
+
+def _means(values: dict[str, list[float]]) -> dict[str, float]:
+    return {k: float(np.mean(v)) for k, v in values.items() if v}

@@ -1,0 +1,209 @@
+"""The paper's action-conditioned encoder-decoder next-frame predictor (CRIL's transition model).
+
+A conv encoder maps the frame to a 64-d code; an MLP embeds [one-hot task,
+one-hot action] to 64-d; the two are concatenated and a DCGAN-shaped decoder
+maps them back to 64x64. Trained with MSE, Adam lr 2e-4.
+
+One departure, on by default (`residual=True`): the decoder predicts a change
+that is added to the input frame (then clipped to [-1, 1]) rather than the whole
+next frame. Most of a frame does not move between steps, and what does not move
+includes the small task detail (the reach goal, one or two pixels) that a 64-d
+bottleneck would otherwise blur away; since rolled-out frames are fed back as
+inputs, a blurred goal would be lost for the rest of the trajectory. At
+initialisation the change is near zero, so the untrained predictor copies its
+input, the honest baseline.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+
+import numpy as np
+import torch
+from torch import nn
+from tqdm.auto import tqdm
+
+from crilx.models.convert import frames_to_device, to_tensor, uint8_to_float
+from crilx.models.dcgan import DCGANDecoder, DCGANEncoder, dcgan_initialised, make_generator, num_bytes, one_hot, seeded
+from crilx.models.registry import PREDICTORS, LogFn
+from crilx.train.guard import DivergenceGuard
+from crilx.trajectories import Trajectories
+
+
+class EncoderDecoder(nn.Module):
+    """forward: frames (B, 3, 64, 64) in [-1, 1], actions (B,), tasks (B,) -> next frames (B, 3, 64, 64) in [-1, 1]."""
+
+    def __init__(
+        self,
+        num_tasks: int,
+        num_actions: int,
+        base: int = 64,
+        code_dim: int = 64,
+        embed_dim: int = 64,
+        norm: str = "batch",
+        residual: bool = True,
+    ) -> None:
+        super().__init__()
+        self.num_tasks, self.num_actions, self.residual = num_tasks, num_actions, residual
+        conv = DCGANEncoder(3, base, norm=norm)
+        self.encoder = nn.Sequential(conv, nn.Conv2d(conv.out_channels, code_dim, 4, 1, 0), nn.Flatten())
+        self.embed = nn.Sequential(
+            nn.Linear(num_tasks + num_actions, embed_dim), nn.ReLU(True), nn.Linear(embed_dim, embed_dim)
+        )
+        self.decoder = DCGANDecoder(code_dim + embed_dim, base, norm=norm, out_activation=not residual)
+
+    def forward(self, frames: torch.Tensor, actions: torch.Tensor, tasks: torch.Tensor) -> torch.Tensor:
+        cond = torch.cat([one_hot(tasks, self.num_tasks), one_hot(actions, self.num_actions)], 1)
+        out = self.decoder(torch.cat([self.encoder(frames), self.embed(cond)], 1))
+        return (frames + out).clamp(-1.0, 1.0) if self.residual else out
+
+
+@PREDICTORS.register("encdec")
+class EncDecPredictor:
+    """The next-frame-predictor role (see `crilx.models.registry.NextFramePredictor`)."""
+
+    def __init__(
+        self,
+        num_tasks: int,
+        device: torch.device | str,
+        seed: int,
+        num_actions: int = 7,
+        base_channels: int = 64,
+        code_dim: int = 64,
+        embed_dim: int = 64,
+        norm: str = "batch",
+        residual: bool = True,
+        lr: float = 2e-4,
+        betas: Sequence[float] = (0.9, 0.999),
+        eval_batch: int = 256,
+        snapshot_every: int = 100,
+        log_every: int = 50,
+    ) -> None:
+        self.num_tasks, self.num_actions = num_tasks, num_actions
+        self.device = torch.device(device)
+        self.eval_batch = eval_batch
+        self.log_every = log_every
+        self.net = seeded(
+            seed,
+            lambda: dcgan_initialised(
+                EncoderDecoder(num_tasks, num_actions, base_channels, code_dim, embed_dim, norm, residual)
+            ),
+        ).to(self.device)
+        self.opt = torch.optim.Adam(self.net.parameters(), lr=lr, betas=(float(betas[0]), float(betas[1])))
+        self.rng = make_generator(self.device, seed)
+        self.guard = DivergenceGuard("encdec", [self.net], [self.opt], snapshot_every=snapshot_every)
+
+    # -- training --------------------------------------------------------------
+    def fit(
+        self,
+        src: np.ndarray,
+        actions: np.ndarray,
+        dst: np.ndarray,
+        task_ids: np.ndarray,
+        steps: int,
+        batch_size: int,
+        progress: bool = False,
+        log: LogFn | None = None,
+    ) -> dict:
+        """`steps` updates on transitions: src/dst (M, 64, 64, 3) uint8, actions (M,), task_ids (M,).
+
+        The summary's `mse` is on [-1, 1] pixels (the training loss); `copy_mse` is what
+        copying the input would score on the same batches, for scale.
+        """
+        x_all, y_all = frames_to_device(src, self.device), frames_to_device(dst, self.device)
+        a_all = torch.as_tensor(np.asarray(actions), dtype=torch.long, device=self.device)
+        t_all = torch.as_tensor(np.asarray(task_ids), dtype=torch.long, device=self.device)
+        if not (len(x_all) == len(y_all) == len(a_all) == len(t_all)) or not len(x_all):
+            raise ValueError("src, actions, dst and task_ids must have the same, non-zero length")
+        self.net.train()
+        self.guard.snapshot()
+        start = time.perf_counter()
+        last: dict[str, torch.Tensor] = {}
+        for step in tqdm(range(steps), disable=not progress, desc="encdec", leave=False):
+            idx = torch.randint(len(x_all), (batch_size,), generator=self.rng, device=self.device)
+            x, y = uint8_to_float(x_all[idx]), uint8_to_float(y_all[idx])
+            loss = (self.net(x, a_all[idx], t_all[idx]) - y).pow(2).mean()
+            if not self.guard.check(loss, step):
+                continue
+            self.opt.zero_grad(set_to_none=True)
+            loss.backward()
+            self.opt.step()
+            self.guard.step_done(step)
+            if log is not None and (step + 1) % self.log_every == 0:
+                log({"step": step + 1, "mse": float(loss)})
+            last = {"mse": loss.detach(), "copy_mse": (x - y).pow(2).mean()}
+        seconds = time.perf_counter() - start
+        return {
+            **{k: float(v) for k, v in last.items()},
+            "steps": steps,
+            "seconds": seconds,
+            "samples_per_s": steps * batch_size / max(seconds, 1e-9),
+            "recoveries": len(self.guard.recoveries),
+        }
+
+    # -- use ---------------------------------------------------------------------
+    def step(self, frames: torch.Tensor, actions: torch.Tensor, task_ids: torch.Tensor) -> torch.Tensor:
+        """frames (B, 3, 64, 64) float in [-1, 1] on the device, actions (B,), task_ids (B,) -> (B, 3, 64, 64)."""
+        self.net.eval()
+        with torch.inference_mode():
+            return self.net(frames.to(self.device), actions.to(self.device), task_ids.to(self.device))
+
+    def open_loop_error(self, trajs: Trajectories, horizons: Sequence[int] = (1, 5, 20)) -> dict:
+        """Roll each episode out from its first frame with its true actions, feeding predictions back.
+
+        Errors are on images scaled to [0, 1]: `mse@h` is the mean squared error per pixel
+        and channel between the prediction h steps ahead and the real frame, over episodes
+        longer than h; `psnr@h` = 10 log10(1 / mse@h); `copy_mse@h` is the error of simply
+        repeating the first frame (what a useless predictor scores); `episodes@h` counts the
+        episodes that reach h. Horizons no episode reaches are reported with NaN errors.
+        """
+        horizons = sorted(int(h) for h in horizons)
+        if not horizons or horizons[0] < 1:
+            raise ValueError("horizons must be positive")
+        sums = {h: [0.0, 0.0, 0] for h in horizons}  # squared error, copy error, episodes
+        for chunk in np.array_split(np.arange(trajs.num_episodes), max(1, -(-trajs.num_episodes // self.eval_batch))):
+            if len(chunk):
+                self._roll_chunk(trajs, chunk, horizons, sums)
+        out: dict[str, float] = {}
+        for h in horizons:
+            se, copy_se, n = sums[h]
+            mse = se / n if n else float("nan")
+            out[f"mse@{h}"] = mse
+            out[f"psnr@{h}"] = float(10 * np.log10(1.0 / max(mse, 1e-12))) if n else float("nan")
+            out[f"copy_mse@{h}"] = copy_se / n if n else float("nan")
+            out[f"episodes@{h}"] = n
+        return out
+
+    def _roll_chunk(self, trajs: Trajectories, episodes: np.ndarray, horizons: list[int], sums: dict) -> None:
+        starts, lengths = trajs.episode_starts[episodes], trajs.lengths[episodes]
+        tasks = torch.as_tensor(trajs.task[episodes], dtype=torch.long, device=self.device)
+        first = to_tensor(trajs.frames[starts], self.device)
+        frames = first
+        for t in range(1, min(horizons[-1], int(lengths.max()) - 1) + 1):
+            # episodes already past their end keep stepping with a clipped index; their errors are not counted
+            prev = np.minimum(starts + t - 1, starts + lengths - 1)
+            actions = torch.as_tensor(trajs.actions[prev], dtype=torch.long, device=self.device)
+            frames = self.step(frames, actions, tasks)
+            if t in sums:
+                alive = torch.as_tensor(lengths > t, device=self.device)
+                real = to_tensor(trajs.frames[np.minimum(starts + t, starts + lengths - 1)], self.device)
+                # [-1, 1] -> [0, 1] divides squared errors by 4
+                err = (frames - real).pow(2).flatten(1).mean(1) / 4
+                copy_err = (first - real).pow(2).flatten(1).mean(1) / 4
+                sums[t][0] += float(err[alive].sum())
+                sums[t][1] += float(copy_err[alive].sum())
+                sums[t][2] += int(alive.sum())
+
+    # -- state -----------------------------------------------------------------
+    def state_dict(self) -> dict:
+        return {"net": self.net.state_dict(), "opt": self.opt.state_dict(), "rng": self.rng.get_state()}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.net.load_state_dict(state["net"])
+        self.opt.load_state_dict(state["opt"])
+        self.rng.set_state(state["rng"])
+        self.guard.snapshot()
+
+    def memory_bytes(self) -> int:
+        return num_bytes(self.net)

@@ -1,0 +1,278 @@
+"""Task-conditional WGAN-GP over single 64x64 frames: CRIL's first-frame generator and original DGR's state generator.
+
+Choices beyond the paper's (DCGAN shapes, z = 100, 64 base channels, lambda_gp = 10,
+n_critic = 5, lr 2e-4):
+
+- `steps` given to `fit` counts *critic* updates; the generator steps once every
+  `n_critic` of them (config key: `critic_steps`). Critic steps are what a run's wall
+  time is made of, and the figures in the design notes are quoted in them.
+- Adam betas (0.0, 0.9), as in the WGAN-GP paper: momentum in the critic fights the
+  alternating updates the Lipschitz penalty assumes.
+- Task conditioning on both sides so that every sample carries its task: the one-hot
+  task is concatenated to z, and the critic is a projection discriminator
+  (score = w.h + embed(task).h over its flattened 4x4 features) so that it judges
+  "is this a real frame *of this task*", which is what pushes task-specific detail
+  (such as the reach goal) into the generator. `conditioning="planes"` concatenates
+  one-hot planes to the critic's input instead.
+- The critic uses layer norm, not batch norm: the gradient penalty is per sample.
+  That also lets one critic pass score real, fake and interpolated frames together.
+- Samples come from an exponential moving average of the generator weights (decay
+  `ema_decay`, warmed up as min(decay, (1+k)/(10+k)) over generator steps k, so a short
+  run is not dominated by its first weights), which removes the need to hand-pick a
+  checkpoint. Batch-norm statistics of the averaged generator are re-estimated at the
+  end of every `fit` (the live generator's statistics belong to other weights).
+"""
+
+from __future__ import annotations
+
+import copy
+import time
+from collections.abc import Sequence
+
+import numpy as np
+import torch
+from torch import nn
+from tqdm.auto import tqdm
+
+from crilx.models.convert import frames_to_device, to_numpy, uint8_to_float
+from crilx.models.dcgan import DCGANDecoder, DCGANEncoder, dcgan_initialised, make_generator, num_bytes, one_hot, seeded
+from crilx.models.registry import GENERATORS, LogFn
+from crilx.train.guard import DivergenceGuard
+
+
+class ConditionalGenerator(nn.Module):
+    """forward: z (B, z_dim), task (B,) int -> (B, 3, 64, 64) in [-1, 1]."""
+
+    def __init__(self, z_dim: int, num_tasks: int, base: int) -> None:
+        super().__init__()
+        self.num_tasks = num_tasks
+        self.decoder = DCGANDecoder(z_dim + num_tasks, base, norm="batch")
+
+    def forward(self, z: torch.Tensor, task: torch.Tensor) -> torch.Tensor:
+        return self.decoder(torch.cat([z, one_hot(task, self.num_tasks)], 1))
+
+
+class ConditionalCritic(nn.Module):
+    """forward: images (B, 3, 64, 64), task (B,) int -> (B,) unbounded score (no sigmoid)."""
+
+    def __init__(self, num_tasks: int, base: int, norm: str = "layer", conditioning: str = "projection") -> None:
+        super().__init__()
+        if norm == "batch":
+            raise ValueError("a WGAN-GP critic may not use batch norm: the gradient penalty is per sample")
+        if conditioning not in ("projection", "planes"):
+            raise ValueError(f"unknown critic conditioning '{conditioning}'; known: planes, projection")
+        self.num_tasks = num_tasks
+        self.conditioning = conditioning
+        in_ch = 3 + (num_tasks if conditioning == "planes" else 0)
+        self.encoder = DCGANEncoder(in_ch, base, norm=norm)
+        self.head = nn.Linear(self.encoder.feature_dim, 1)
+        self.embed = nn.Embedding(num_tasks, self.encoder.feature_dim) if conditioning == "projection" else None
+
+    def forward(self, images: torch.Tensor, task: torch.Tensor) -> torch.Tensor:
+        if self.conditioning == "planes":
+            planes = one_hot(task, self.num_tasks)[:, :, None, None].expand(-1, -1, *images.shape[2:])
+            images = torch.cat([images, planes], 1)
+        h = self.encoder(images).flatten(1)
+        score = self.head(h).squeeze(1)
+        if self.embed is not None:
+            score = score + (self.embed(task) * h).sum(1)
+        return score
+
+
+@GENERATORS.register("wgangp")
+class WGANGP:
+    """The frame-generator role (see `crilx.models.registry.FrameGenerator`) filled by a conditional WGAN-GP."""
+
+    def __init__(
+        self,
+        num_tasks: int,
+        device: torch.device | str,
+        seed: int,
+        z_dim: int = 100,
+        base_channels: int = 64,
+        lambda_gp: float = 10.0,
+        n_critic: int = 5,
+        lr: float = 2e-4,
+        betas: Sequence[float] = (0.0, 0.9),
+        critic_norm: str = "layer",
+        conditioning: str = "projection",
+        ema_decay: float = 0.999,
+        bn_recalibration_batches: int = 8,
+        sample_batch: int = 256,
+        snapshot_every: int = 100,
+        log_every: int = 50,
+    ) -> None:
+        self.num_tasks = num_tasks
+        self.device = torch.device(device)
+        self.z_dim = z_dim
+        self.lambda_gp = lambda_gp
+        self.n_critic = n_critic
+        self.ema_decay = ema_decay
+        self.bn_recalibration_batches = bn_recalibration_batches
+        self.sample_batch = sample_batch
+        self.log_every = log_every
+        self.gen = seeded(seed, lambda: dcgan_initialised(ConditionalGenerator(z_dim, num_tasks, base_channels))).to(
+            self.device
+        )
+        self.critic = seeded(
+            seed + 1, lambda: dcgan_initialised(ConditionalCritic(num_tasks, base_channels, critic_norm, conditioning))
+        ).to(self.device)
+        self.gen_ema = copy.deepcopy(self.gen)
+        self.gen_ema.requires_grad_(False).eval()
+        b = (float(betas[0]), float(betas[1]))
+        self.opt_g = torch.optim.Adam(self.gen.parameters(), lr=lr, betas=b)
+        self.opt_d = torch.optim.Adam(self.critic.parameters(), lr=lr, betas=b)
+        self.rng = make_generator(self.device, seed)
+        self.sample_rng = make_generator(self.device, seed + 1)
+        self.critic_steps = 0  # over all fits: decides when the generator steps
+        self.generator_steps = 0  # over all fits: drives the EMA warm-up
+        self.guard = DivergenceGuard(
+            "wgangp", [self.gen, self.critic, self.gen_ema], [self.opt_g, self.opt_d], snapshot_every=snapshot_every
+        )
+
+    # -- training --------------------------------------------------------------
+    def fit(
+        self,
+        frames: np.ndarray,
+        task_ids: np.ndarray,
+        steps: int,
+        batch_size: int,
+        progress: bool = False,
+        log: LogFn | None = None,
+    ) -> dict:
+        """`steps` critic updates on frames (N, 64, 64, 3) uint8 with task_ids (N,); see the module docstring."""
+        data = frames_to_device(frames, self.device)
+        tasks = torch.as_tensor(np.asarray(task_ids), dtype=torch.long, device=self.device)
+        if len(data) != len(tasks) or not len(data):
+            raise ValueError("need as many task ids as frames, and at least one frame")
+        self.gen.train()
+        self.critic.train()
+        self.guard.snapshot()
+        start = time.perf_counter()
+        last: dict[str, torch.Tensor] = {}
+        for step in tqdm(range(steps), disable=not progress, desc="wgangp", leave=False):
+            idx = torch.randint(len(data), (batch_size,), generator=self.rng, device=self.device)
+            stats = self._critic_step(uint8_to_float(data[idx]), tasks[idx], step)
+            if stats is None:
+                continue
+            last.update(stats)
+            self.critic_steps += 1
+            if self.critic_steps % self.n_critic == 0:
+                idx = torch.randint(len(data), (batch_size,), generator=self.rng, device=self.device)
+                g_stats = self._generator_step(tasks[idx], step)
+                if g_stats is None:
+                    continue
+                last.update(g_stats)
+            self.guard.step_done(step)
+            if log is not None and (step + 1) % self.log_every == 0:
+                log({"step": step + 1, **{k: float(v) for k, v in last.items()}})
+        self._recalibrate_ema(tasks, batch_size)
+        seconds = time.perf_counter() - start
+        return {
+            **{k: float(v) for k, v in last.items()},
+            "critic_steps": steps,
+            "seconds": seconds,
+            "critic_samples_per_s": steps * batch_size / max(seconds, 1e-9),
+            "recoveries": len(self.guard.recoveries),
+        }
+
+    def _critic_step(self, real: torch.Tensor, task: torch.Tensor, step: int) -> dict[str, torch.Tensor] | None:
+        """One critic update; real (B, 3, 64, 64), task (B,). None when the guard rolled back."""
+        b = len(real)
+        with torch.no_grad():
+            fake = self.gen(self._noise(b, self.rng), task)
+        eps = torch.rand(b, 1, 1, 1, generator=self.rng, device=self.device)
+        mixed = (eps * real + (1 - eps) * fake).requires_grad_(True)
+        scores = self.critic(torch.cat([real, fake, mixed]), task.repeat(3))
+        s_real, s_fake, s_mixed = scores.split(b)
+        (grad,) = torch.autograd.grad(s_mixed.sum(), mixed, create_graph=True)
+        gp = (grad.flatten(1).norm(2, dim=1) - 1).pow(2).mean()
+        distance = s_real.mean() - s_fake.mean()
+        loss = -distance + self.lambda_gp * gp
+        if not self.guard.check(loss, step):
+            return None
+        self.opt_d.zero_grad(set_to_none=True)
+        loss.backward()
+        self.opt_d.step()
+        return {"loss_d": loss.detach(), "wasserstein": distance.detach(), "gp": gp.detach()}
+
+    def _generator_step(self, task: torch.Tensor, step: int) -> dict[str, torch.Tensor] | None:
+        self.critic.requires_grad_(False)
+        loss = -self.critic(self.gen(self._noise(len(task), self.rng), task), task).mean()
+        self.critic.requires_grad_(True)
+        if not self.guard.check(loss, step):
+            return None
+        self.opt_g.zero_grad(set_to_none=True)
+        loss.backward()
+        self.opt_g.step()
+        self.generator_steps += 1
+        self._update_ema()
+        return {"loss_g": loss.detach()}
+
+    @torch.no_grad()
+    def _update_ema(self) -> None:
+        k = self.generator_steps
+        decay = min(self.ema_decay, (1 + k) / (10 + k))
+        ema, live = list(self.gen_ema.parameters()), list(self.gen.parameters())
+        torch._foreach_lerp_(ema, live, 1.0 - decay)
+
+    @torch.no_grad()
+    def _recalibrate_ema(self, tasks: torch.Tensor, batch_size: int) -> None:
+        """Re-estimate the averaged generator's batch-norm statistics on batches drawn like training ones."""
+        bns = [m for m in self.gen_ema.modules() if isinstance(m, nn.BatchNorm2d)]
+        for m in bns:
+            m.reset_running_stats()
+            m.momentum = None  # cumulative average over the recalibration batches
+        self.gen_ema.train()
+        for _ in range(self.bn_recalibration_batches):
+            idx = torch.randint(len(tasks), (batch_size,), generator=self.rng, device=self.device)
+            self.gen_ema(self._noise(batch_size, self.rng), tasks[idx])
+        for m in bns:
+            m.momentum = 0.1
+        self.gen_ema.eval()
+
+    def _noise(self, n: int, rng: torch.Generator) -> torch.Tensor:
+        return torch.randn(n, self.z_dim, generator=rng, device=self.device)
+
+    # -- sampling --------------------------------------------------------------
+    def sample(self, n: int, task_id: int) -> np.ndarray:
+        """(n, 64, 64, 3) uint8 frames of task `task_id`, from the averaged generator, `sample_batch` at a time."""
+        if not 0 <= task_id < self.num_tasks:
+            raise ValueError(f"task_id {task_id} outside 0..{self.num_tasks - 1}")
+        out = []
+        with torch.inference_mode():
+            for i in range(0, n, self.sample_batch):
+                b = min(self.sample_batch, n - i)
+                task = torch.full((b,), task_id, dtype=torch.long, device=self.device)
+                out.append(to_numpy(self.gen_ema(self._noise(b, self.sample_rng), task)))
+        return np.concatenate(out) if out else np.zeros((0, 64, 64, 3), np.uint8)
+
+    # -- state -----------------------------------------------------------------
+    def state_dict(self) -> dict:
+        return {
+            "gen": self.gen.state_dict(),
+            "gen_ema": self.gen_ema.state_dict(),
+            "critic": self.critic.state_dict(),
+            "opt_g": self.opt_g.state_dict(),
+            "opt_d": self.opt_d.state_dict(),
+            "rng": self.rng.get_state(),
+            "sample_rng": self.sample_rng.get_state(),
+            "critic_steps": self.critic_steps,
+            "generator_steps": self.generator_steps,
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        self.gen.load_state_dict(state["gen"])
+        self.gen_ema.load_state_dict(state["gen_ema"])
+        self.critic.load_state_dict(state["critic"])
+        self.opt_g.load_state_dict(state["opt_g"])
+        self.opt_d.load_state_dict(state["opt_d"])
+        self.rng.set_state(state["rng"])
+        self.sample_rng.set_state(state["sample_rng"])
+        self.critic_steps = int(state["critic_steps"])
+        self.generator_steps = int(state["generator_steps"])
+        self.guard.snapshot()
+
+    def memory_bytes(self) -> int:
+        """Generator, averaged generator and critic (all three are needed to go on training after a task)."""
+        return num_bytes(self.gen, self.gen_ema, self.critic)

@@ -1,0 +1,65 @@
+"""The replay-strategy interface, and the registry that maps `replay.name` to a strategy.
+
+A strategy hands the loop labelled replay of earlier tasks *before* task t is
+trained, and updates its own models (generator, predictor, buffer) *after*, on
+the mix of task t's real data and that replay. The loop never asks which
+strategy it has; what differs between methods is declared here as data.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Protocol
+
+import torch
+from omegaconf import DictConfig
+
+from crilx.registry import Registry
+from crilx.trajectories import Trajectories
+
+
+@dataclass
+class StageContext:
+    """What a strategy may know about the stage it is asked about.
+
+    stage: 0-based index of the stage (= task index in a continual run)
+    tasks: task indices trained in this stage (one in a continual run; all for an offline run)
+    num_tasks: length of the task sequence (size of the task one-hot codes)
+    policy: the current policy; in `before_task` it is the policy after the previous stage
+    """
+
+    stage: int
+    tasks: list[int]
+    task_names: list[str]
+    num_tasks: int
+    policy: torch.nn.Module
+    device: torch.device
+    seed: int
+    diag_dir: Path
+    progress: bool = False
+    log: Callable[[dict], None] = field(default=lambda d: None)
+    heldout: Callable[[int], Trajectories] | None = None  # held-out real data of a task in `tasks` (diagnostics only)
+
+
+class ReplayStrategy(Protocol):
+    keeps_real_data: bool  # it stores real demonstrations between stages (rehearsal, joint)
+    offline: bool  # one stage over all tasks at once instead of one stage per task
+
+    def before_task(self, ctx: StageContext) -> Trajectories: ...
+
+    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> None: ...
+
+    def state_dict(self) -> dict[str, Any]: ...
+
+    def load_state_dict(self, state: dict[str, Any]) -> None: ...
+
+    def memory_bytes(self) -> int: ...
+
+
+# factories take (cfg: DictConfig of the whole run, num_tasks, device, seed)
+REPLAYS: Registry[Callable[..., ReplayStrategy]] = Registry("replay")
+
+
+def build_replay(cfg: DictConfig, num_tasks: int, device: torch.device, seed: int) -> ReplayStrategy:
+    return REPLAYS.build(cfg.replay.name, cfg=cfg, num_tasks=num_tasks, device=device, seed=seed)

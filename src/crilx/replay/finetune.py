@@ -1,0 +1,32 @@
+"""finetune: no replay at all (the lower bound)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from crilx.replay.base import REPLAYS, StageContext
+from crilx.trajectories import Trajectories
+
+
+@REPLAYS.register("finetune")
+class NoReplay:
+    keeps_real_data = False
+    offline = False
+
+    def __init__(self, **_: Any) -> None:
+        pass
+
+    def before_task(self, ctx: StageContext) -> Trajectories:
+        return Trajectories.empty()
+
+    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> None:
+        pass
+
+    def state_dict(self) -> dict[str, Any]:
+        return {}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        pass
+
+    def memory_bytes(self) -> int:
+        return 0

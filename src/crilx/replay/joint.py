@@ -1,0 +1,14 @@
+"""joint: the offline model, trained once on every task's real data (alpha_ideal of the Omega metrics)."""
+
+from __future__ import annotations
+
+from crilx.replay.base import REPLAYS
+from crilx.replay.finetune import NoReplay
+
+
+@REPLAYS.register("joint")
+class Offline(NoReplay):
+    """No replay, but a single stage over all tasks: the data layer then hands out every task's real data."""
+
+    keeps_real_data = True
+    offline = True

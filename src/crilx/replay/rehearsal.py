@@ -1,0 +1,45 @@
+"""rehearsal: keep every real demonstration seen (the upper bound; it breaks the storage rule)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from crilx.replay.base import REPLAYS, StageContext
+from crilx.trajectories import Trajectories
+
+
+@REPLAYS.register("rehearsal")
+class RealBuffer:
+    """Replays every real demonstration of the tasks learned so far; the buffer is what it must store."""
+
+    keeps_real_data = True
+    offline = False
+
+    def __init__(self, **_: Any) -> None:
+        self.buffer = Trajectories.empty()
+
+    def before_task(self, ctx: StageContext) -> Trajectories:
+        return self.buffer
+
+    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> None:
+        self.buffer = Trajectories.concat([self.buffer, _copy(real)])
+
+    def state_dict(self) -> dict[str, Any]:
+        b = self.buffer
+        return {"frames": b.frames, "actions": b.actions, "episode_ends": b.episode_ends, "task": b.task}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.buffer = Trajectories(
+            np.asarray(state["frames"]), np.asarray(state["actions"]), np.asarray(state["episode_ends"]),
+            np.asarray(state["task"]),
+        )
+
+    def memory_bytes(self) -> int:
+        return self.buffer.nbytes()
+
+
+def _copy(t: Trajectories) -> Trajectories:
+    """Detach from the memory-mapped store: the buffer is the method's own storage."""
+    return Trajectories(np.array(t.frames), t.actions.copy(), t.episode_ends.copy(), t.task.copy())

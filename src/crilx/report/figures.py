@@ -1,0 +1,216 @@
+"""The report's figures: forgetting curve, success bars, replayed images.
+
+Figures are built as `matplotlib.figure.Figure` objects, not through pyplot, so no global
+state or display backend is involved and each function returns what it drew.
+Colours are fixed per method name so that figures from different sweeps compare.
+"""
+
+from __future__ import annotations
+
+import textwrap
+import zlib
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.image import imread
+
+from crilx.io import atomic_write
+from crilx.report.tables import Stat
+
+METHOD_COLOURS: dict[str, str] = {
+    "finetune": "#7f7f7f",
+    "dgr": "#1f77b4",
+    "tdgr": "#ff7f0e",
+    "cril": "#d62728",
+    "rehearsal": "#2ca02c",
+    "joint": "#000000",
+}
+_EXTRA_COLOURS = ("#9467bd", "#8c564b", "#e377c2", "#bcbd22", "#17becf", "#393b79", "#637939")
+CEILING_COLOUR = "#444444"
+SAVE_DPI = 150
+
+
+@dataclass(frozen=True)
+class CurveBand:
+    """A method's curve over seeds; `std` is 0 where fewer than two seeds reach a step."""
+
+    method: str
+    label: str
+    steps: np.ndarray
+    mean: np.ndarray
+    std: np.ndarray
+    seeds: int
+
+
+@dataclass(frozen=True)
+class Reference:
+    """A horizontal line, e.g. the offline model's final accuracy."""
+
+    label: str
+    value: float
+    colour: str
+
+
+@dataclass(frozen=True)
+class BarSeries:
+    method: str
+    label: str
+    stats: tuple[Stat, ...]  # one per bar group
+
+
+def method_colour(name: str) -> str:
+    """A stable colour: fixed for the known methods, and a hash of the name (not `hash`) for others."""
+    if name in METHOD_COLOURS:
+        return METHOD_COLOURS[name]
+    return _EXTRA_COLOURS[zlib.crc32(name.encode()) % len(_EXTRA_COLOURS)]
+
+
+def mean_curve(
+    method: str, curves: Sequence[Sequence[tuple[int, float | None]]], label: str | None = None
+) -> CurveBand | None:
+    """Mean and sample std over seeds on the union of their steps.
+
+    Each seed is linearly interpolated onto the union grid inside its own step range only,
+    so seeds logged at slightly different steps still average, and a shorter seed does not
+    pull the tail of the band down.
+    """
+    cleaned = [c for c in (_clean_curve(c) for c in curves) if len(c[0])]
+    if not cleaned:
+        return None
+    grid = np.unique(np.concatenate([xs for xs, _ in cleaned]))
+    values = np.full((len(cleaned), len(grid)), np.nan)
+    for k, (xs, ys) in enumerate(cleaned):
+        inside = (grid >= xs[0]) & (grid <= xs[-1])
+        values[k, inside] = np.interp(grid[inside], xs, ys)
+    count = np.sum(~np.isnan(values), axis=0)
+    mean = np.nansum(values, axis=0) / count
+    dev = np.nansum((values - mean) ** 2, axis=0)
+    std = np.where(count > 1, np.sqrt(dev / np.maximum(count - 1, 1)), 0.0)
+    return CurveBand(method, label or method, grid, mean, std, len(cleaned))
+
+
+def forgetting_curve_figure(
+    bands: Sequence[CurveBand],
+    boundaries: Sequence[int],
+    task_names: Sequence[str],
+    references: Sequence[Reference] = (),
+) -> Figure:
+    fig = Figure(figsize=(10.0, 4.8), layout="constrained")
+    ax = fig.add_subplot()
+    for t, step in enumerate(boundaries):
+        ax.axvline(step, color="0.6", linewidth=0.8, linestyle=":", zorder=0)
+        ax.annotate(
+            f"T({t + 1})",
+            xy=(step, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(3, -3),
+            textcoords="offset points",
+            ha="left",
+            va="top",
+            fontsize=8,
+            color="0.35",
+        )
+    for band in bands:
+        colour = method_colour(band.method)
+        label = f"{band.label} (n={band.seeds})"
+        ax.plot(band.steps, band.mean, color=colour, linewidth=1.6, label=label)
+        if np.any(band.std > 0):
+            lo, hi = np.clip(band.mean - band.std, 0, 1), np.clip(band.mean + band.std, 0, 1)
+            ax.fill_between(band.steps, lo, hi, color=colour, alpha=0.18, linewidth=0)
+    for ref in references:
+        ax.axhline(ref.value, color=ref.colour, linestyle="--", linewidth=1.0, label=ref.label)
+    ax.set_ylim(0.0, 1.08)
+    ax.set_xlim(left=min([0, *boundaries]))
+    ax.set_xlabel("training step")
+    ax.set_ylabel("held-out accuracy on all learned tasks")
+    ax.set_title("Forgetting curve (mean ± std over seeds)")
+    ax.grid(axis="y", color="0.9", linewidth=0.6)
+    ax.spines[["top", "right"]].set_visible(False)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+    if task_names:
+        key = ", ".join(f"T({i + 1}) {name}" for i, name in enumerate(task_names))
+        ax.text(
+            0.0, -0.16, "\n".join(textwrap.wrap(key, 130)),
+            transform=ax.transAxes, fontsize=7, color="0.35", va="top",
+        )  # fmt: skip
+    return fig
+
+
+def success_bars_figure(
+    groups: Sequence[str],
+    series: Sequence[BarSeries],
+    ceiling: tuple[str, Sequence[Stat]] | None = None,
+    ylabel: str = "success rate",
+) -> Figure:
+    """Grouped bars (one group per task plus 'all'), std error bars; the ceiling as a black tick."""
+    fig = Figure(
+        figsize=(min(16.0, max(6.0, 1.0 + 0.3 * len(groups) * max(1, len(series)))), 4.2), layout="constrained"
+    )
+    ax = fig.add_subplot()
+    x = np.arange(len(groups))
+    width = 0.8 / max(1, len(series))
+    for k, s in enumerate(series):
+        means = np.array([np.nan if st.mean is None else st.mean for st in s.stats])
+        errs = np.array([np.nan if st.std is None else st.std for st in s.stats])
+        offset = (k - (len(series) - 1) / 2) * width
+        ax.bar(
+            x + offset, means, width * 0.92, yerr=errs, capsize=2,
+            color=method_colour(s.method), label=s.label, error_kw={"elinewidth": 0.8},
+        )  # fmt: skip
+    if ceiling is not None:
+        name, stats = ceiling
+        for g, st in enumerate(stats):
+            if st.mean is not None:
+                ax.hlines(st.mean, g - 0.44, g + 0.44, color=CEILING_COLOUR, linewidth=1.4, linestyle="--",
+                          label=f"{name} (ceiling)" if g == 0 else None)  # fmt: skip
+    ax.set_xticks(x, groups, rotation=30, ha="right", fontsize=8)
+    ax.set_ylim(0.0, 1.08)
+    ax.set_ylabel(ylabel)
+    ax.set_title(f"Final {ylabel} per task (mean ± std over seeds)")
+    ax.grid(axis="y", color="0.9", linewidth=0.6)
+    ax.set_axisbelow(True)
+    ax.spines[["top", "right"]].set_visible(False)
+    ax.legend(fontsize=8, ncols=min(len(series) + 1, 7), loc="upper center", bbox_to_anchor=(0.5, -0.28), frameon=False)
+    return fig
+
+
+def replay_figure(panels: Sequence[tuple[str, Path]]) -> Figure:
+    """Replay diagnostics stacked top to bottom, each under its title, at their own aspect ratio."""
+    images = [imread(path) for _, path in panels]
+    # wide enough to show the widest image near its own pixels at the saved dpi, within reason
+    width = min(40.0, max(8.0, max(img.shape[1] for img in images) / SAVE_DPI))
+    heights = [width * img.shape[0] / img.shape[1] for img in images]
+    fig = Figure(figsize=(width, sum(heights) + 0.45 * len(images)), layout="constrained")
+    axes = fig.subplots(len(images), 1, squeeze=False, height_ratios=heights)[:, 0]
+    for ax, (title, _), img in zip(axes, panels, images, strict=True):
+        ax.imshow(img, interpolation="nearest")
+        ax.set_title(title, fontsize=10, loc="left")
+        ax.set_axis_off()
+    return fig
+
+
+def save_figure(fig: Figure, out: Path, stem: str, formats: Sequence[str] = ("png", "pdf")) -> list[Path]:
+    """Write each format atomically; metadata without dates so reruns give identical files."""
+    written = []
+    for fmt in formats:
+        meta = {"CreationDate": None} if fmt == "pdf" else {"Software": None}
+        written.append(
+            atomic_write(
+                out / f"{stem}.{fmt}",
+                lambda f, fmt=fmt, meta=meta: fig.savefig(f, format=fmt, dpi=SAVE_DPI, metadata=meta),
+            )
+        )
+    return written
+
+
+def _clean_curve(points: Sequence[tuple[int, float | None]]) -> tuple[np.ndarray, np.ndarray]:
+    """Sorted by step, one value per step (the last logged), undefined points dropped."""
+    by_step: dict[int, float] = {}
+    for step, acc in points:
+        if acc is not None and np.isfinite(acc):
+            by_step[int(step)] = float(acc)
+    steps = sorted(by_step)
+    return np.array(steps, dtype=float), np.array([by_step[s] for s in steps], dtype=float)

@@ -1,0 +1,192 @@
+"""One run from a resolved config: build the parts, resume if a checkpoint exists, loop, write results.json."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import logging
+import platform
+import random
+import sys
+import time
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from omegaconf import DictConfig, OmegaConf
+
+from crilx import checkpoint
+from crilx.config import tasks_of, validate
+from crilx.continual import Budget, LoopParts, RunState, run_continual
+from crilx.data.split import split_episodes
+from crilx.eval.evaluator import Evaluator
+from crilx.io import atomic_write_json
+from crilx.loggers import build_logger
+from crilx.models.augment import AugmentConfig
+from crilx.models.policy import POLICIES
+from crilx.replay import build_replay
+from crilx.sources import source_of
+from crilx.stream import Access, TaskStream
+from crilx.train.policy_trainer import PolicyTrainer
+
+log = logging.getLogger(__name__)
+
+
+class RunConflictError(RuntimeError):
+    """The run directory holds a run made with a different config."""
+
+
+def resolve_device(name: str) -> torch.device:
+    if name == "auto":
+        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    return torch.device(name)
+
+
+def seed_everything(seed: int) -> None:
+    random.seed(seed)
+    np.random.seed(seed % 2**32)
+    torch.manual_seed(seed)
+
+
+def config_digest(cfg: DictConfig) -> str:
+    """Hash of what determines the results (not where they go or how they are shown)."""
+    c = OmegaConf.to_container(cfg, resolve=True)
+    for k in ("out_root", "progress", "logger", "sweep"):
+        c.pop(k, None)  # type: ignore[union-attr]
+    c.get("data", {}).pop("workers", None)  # type: ignore[union-attr]
+    c.get("eval", {}).pop("workers", None)  # type: ignore[union-attr]
+    return hashlib.sha256(json.dumps(c, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def versions() -> dict[str, str]:
+    import importlib.metadata as md
+
+    out = {"python": platform.python_version()}
+    for pkg in ("crilx", "torch", "numpy", "metaworld", "mujoco", "gymnasium", "hydra-core", "wandb"):
+        try:
+            out[pkg] = md.version(pkg)
+        except md.PackageNotFoundError:
+            pass
+    return out
+
+
+def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
+    """Run (or resume, or skip if finished) the continual experiment that `cfg` describes, in `run_dir`."""
+    validate(cfg)
+    run_dir = Path(run_dir)
+    results_path = run_dir / "results.json"
+    digest = config_digest(cfg)
+    if results_path.exists():
+        done = json.loads(results_path.read_text())
+        if done.get("config_digest") != digest:
+            raise RunConflictError(
+                f"{run_dir} holds a run with another config; pick another sweep=NAME or out_root=DIR"
+            )
+        if done.get("status") == "complete":
+            log.info("already finished: %s", results_path)
+            return done
+
+    started = time.perf_counter()
+    if cfg.threads:
+        torch.set_num_threads(cfg.threads)
+    device = resolve_device(cfg.device)
+    seed_everything(cfg.seed)
+    tasks = tasks_of(cfg)
+    source = source_of(cfg)
+
+    t0 = time.perf_counter()
+    demos = source.demonstrations(cfg, tasks)
+    splits = [split_episodes(d.num_episodes, cfg.data.heldout_episodes, cfg.data.split_seed) for d in demos]
+    stream = TaskStream(demos, splits)
+    data_seconds = time.perf_counter() - t0
+
+    pcfg = {k: v for k, v in OmegaConf.to_container(cfg.policy, resolve=True).items() if k not in ("name", "augment")}
+    policy = POLICIES.build(cfg.policy.name, frame_size=cfg.data.env.frame_size, **pcfg)
+    aug = cfg.policy.get("augment") or {}
+    augment_cfg = AugmentConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in OmegaConf.to_container(aug).items()})  # type: ignore[union-attr]
+    trainer = PolicyTrainer(policy, cfg.train.lr, augment_cfg, device, seed=cfg.seed)
+    strategy = build_replay(cfg, len(tasks), device, seed=cfg.seed + 1)
+
+    ckpt_dir = run_dir / "checkpoints"
+    state = RunState()
+    saved = checkpoint.load_latest(ckpt_dir)
+    resume_id = None
+    if saved is not None:
+        if saved["config_digest"] != digest:
+            raise RunConflictError(f"{ckpt_dir} holds checkpoints of another config; pick another sweep=NAME")
+        state = RunState(**saved["state"])
+        trainer.load_state_dict(saved["trainer"])
+        strategy.load_state_dict(saved["strategy"])
+        stream.ledger = [Access(**a) for a in saved["ledger"]]
+        checkpoint.set_rng_state(saved["rng"])
+        resume_id = saved.get("wandb_id")
+        log.info("resuming %s after stage %d", run_dir, state.stages_done)
+
+    logger = build_logger(cfg, run_dir, resume_id=resume_id)
+    evaluator = Evaluator(
+        stream, tasks, device, episodes=cfg.eval.episodes, eval_seed=cfg.eval.seed,
+        make_env=lambda t: source.make_env(cfg, t), make_expert=source.make_expert, step_cap=source.step_cap,
+        gifs=cfg.eval.gifs, progress=cfg.progress, log=logger.log,
+    )
+    if saved is not None and saved.get("expert_success"):
+        evaluator.expert_success = saved["expert_success"]
+    parts = LoopParts(tasks, stream, trainer, strategy, evaluator, logger,
+                      Budget(cfg.train.steps, cfg.train.batch_size, cfg.train.curve_every),
+                      device, cfg.seed, run_dir, progress=cfg.progress)
+    if saved is None:
+        logger.log({"event": "start", "method": cfg.method.name, "seed": cfg.seed, "tasks": tasks})
+    prior_seconds = saved["elapsed"] if saved is not None else 0.0
+
+    def results(st: RunState, status: str) -> dict[str, Any]:
+        elapsed = prior_seconds + time.perf_counter() - started
+        return {
+            "method": cfg.method.name, "seed": cfg.seed, "sweep": cfg.sweep, "preset": cfg.preset.name,
+            "tasks": tasks, "offline": bool(strategy.offline), "status": status,
+            "accuracy": st.accuracy, "success": st.success, "expert_success": evaluator.expert_success,
+            "curve": st.curve, "task_boundaries": st.task_boundaries, "replay_stats": st.replay_stats,
+            "timings": {**st.timings, "data_load": data_seconds, "total": elapsed, "stages": st.stage_timings},
+            "memory_bytes": strategy.memory_bytes(),
+            "memory": {"replay_bytes": strategy.memory_bytes(),
+                       "policy_bytes": sum(p.numel() * p.element_size() for p in policy.parameters())},
+            "data_access": stream.ledger_dicts(), "device": str(device),
+            "config_digest": digest, "config": OmegaConf.to_container(cfg, resolve=True), "versions": versions(),
+            "command": " ".join(sys.argv),
+        }
+
+    def on_stage_done(st: RunState) -> None:
+        checkpoint.save(ckpt_dir, st.stages_done, {
+            "config_digest": digest, "state": asdict(st), "trainer": trainer.state_dict(),
+            "strategy": strategy.state_dict(), "ledger": stream.ledger_dicts(), "rng": checkpoint.rng_state(),
+            "expert_success": evaluator.expert_success, "elapsed": prior_seconds + time.perf_counter() - started,
+            "wandb_id": getattr(getattr(logger, "run", None), "id", None),
+        })
+        atomic_write_json(results_path, results(st, "partial"))
+
+    try:
+        state = run_continual(parts, state, on_stage_done)
+        out = results(state, "complete")
+        _check_finite(out)
+        atomic_write_json(results_path, out)
+        logger.summary({"final_accuracy": _mean_last(state.accuracy), "final_success": _mean_last(state.success)})
+        return out
+    finally:
+        evaluator.close()
+        logger.finish()
+
+
+def _mean_last(m: list[list[float | None]] | None) -> float | None:
+    if not m:
+        return None
+    vals = [v for v in m[-1] if v is not None]
+    return float(np.mean(vals)) if vals else None
+
+
+def _check_finite(out: dict[str, Any]) -> None:
+    """Never write NaN metrics as if they were results."""
+    for key in ("accuracy", "success"):
+        for row in out.get(key) or []:
+            for v in row:
+                if v is not None and not np.isfinite(v):
+                    raise FloatingPointError(f"non-finite {key} in results; refusing to write them")

@@ -1,0 +1,119 @@
+"""Frame generators (WGAN-GP, VAE): the interface, exact resumption, determinism and a learnability check."""
+
+import copy
+
+import numpy as np
+import pytest
+import torch
+
+from crilx.models import GENERATORS
+from crilx.models.convert import to_numpy, to_tensor
+from crilx.models.wgangp import ConditionalCritic
+
+torch.set_num_threads(1)
+CPU = torch.device("cpu")
+TINY = {"wgangp": {"base_channels": 8, "z_dim": 16, "sample_batch": 4}, "vae": {"base_channels": 8, "z_dim": 8, "sample_batch": 4}}
+
+
+def _data(n: int = 32, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    return rng.integers(0, 256, (n, 64, 64, 3), dtype=np.uint8), np.arange(n) % 2
+
+
+def _build(name: str, seed: int = 0, **extra):
+    return GENERATORS.build(name, num_tasks=2, device=CPU, seed=seed, **TINY[name], **extra)
+
+
+def test_registered():
+    assert {"wgangp", "vae"} <= set(GENERATORS.names())
+
+
+def test_convert_round_trip():
+    frames, _ = _data(4)
+    x = to_tensor(frames, CPU)
+    assert x.shape == (4, 3, 64, 64) and x.dtype == torch.float32
+    assert x.min() >= -1 and x.max() <= 1
+    assert np.array_equal(to_numpy(x), frames)
+
+
+@pytest.mark.parametrize("name", ["wgangp", "vae"])
+def test_fit_and_sample_shapes(name):
+    gen = _build(name, betas=[0.5, 0.999])  # lists as configs give them
+    frames, tasks = _data()
+    seen = []
+    summary = gen.fit(frames, tasks, steps=10, batch_size=8, log=seen.append)
+    assert summary["seconds"] > 0 and all(np.isfinite(v) for v in summary.values())
+    for task in (0, 1):
+        out = gen.sample(10, task)  # more than sample_batch: batched
+        assert out.shape == (10, 64, 64, 3) and out.dtype == np.uint8
+    assert gen.sample(0, 0).shape == (0, 64, 64, 3)
+    with pytest.raises(ValueError):
+        gen.sample(1, 2)
+    assert gen.memory_bytes() > 0
+
+
+@pytest.mark.parametrize("name", ["wgangp", "vae"])
+def test_state_dict_resumes_exactly(name):
+    frames, tasks = _data()
+    straight = _build(name)
+    straight.fit(frames, tasks, steps=6, batch_size=8)
+    expected = straight.fit(frames, tasks, steps=6, batch_size=8)
+
+    first = _build(name)
+    first.fit(frames, tasks, steps=6, batch_size=8)
+    state = copy.deepcopy(first.state_dict())
+    resumed = _build(name, seed=123)  # different initial weights and RNG: everything must come from the state
+    resumed.load_state_dict(state)
+    got = resumed.fit(frames, tasks, steps=6, batch_size=8)
+    for key in expected:
+        if key not in ("seconds", "samples_per_s", "critic_samples_per_s"):
+            assert got[key] == expected[key], key
+    assert np.array_equal(resumed.sample(3, 1), straight.sample(3, 1))
+
+
+@pytest.mark.parametrize("name", ["wgangp", "vae"])
+def test_same_seed_same_losses(name):
+    frames, tasks = _data()
+    a = _build(name).fit(frames, tasks, steps=5, batch_size=8)
+    b = _build(name).fit(frames, tasks, steps=5, batch_size=8)
+    c = _build(name, seed=1).fit(frames, tasks, steps=5, batch_size=8)
+    loss = "loss_d" if name == "wgangp" else "loss"
+    assert a[loss] == b[loss] and a[loss] != c[loss]
+
+
+def _two_colours(n: int = 32) -> tuple[np.ndarray, np.ndarray]:
+    """Task 0 is a reddish frame, task 1 a bluish one, with a little noise."""
+    rng = np.random.default_rng(0)
+    tasks = np.arange(n) % 2
+    colours = np.array([[200, 40, 40], [40, 40, 200]])
+    frames = colours[tasks][:, None, None, :] + rng.integers(-10, 10, (n, 64, 64, 3))
+    return frames.clip(0, 255).astype(np.uint8), tasks
+
+
+def test_vae_learns_task_conditional_colours():
+    frames, tasks = _two_colours()
+    gen = _build("vae")
+    gen.fit(frames, tasks, steps=60, batch_size=16)
+    red, blue = gen.sample(16, 0).reshape(-1, 3).mean(0), gen.sample(16, 1).reshape(-1, 3).mean(0)
+    assert red[0] - blue[0] > 80 and blue[2] - red[2] > 80, (red, blue)
+
+
+def test_wgangp_learns_task_conditional_colours():
+    frames, tasks = _two_colours()
+    gen = _build("wgangp", lr=1e-3, n_critic=2)
+    gen.fit(frames, tasks, steps=120, batch_size=16)
+    red, blue = gen.sample(16, 0).reshape(-1, 3).mean(0), gen.sample(16, 1).reshape(-1, 3).mean(0)
+    assert red[0] - blue[0] > 60 and blue[2] - red[2] > 60, (red, blue)
+
+
+@pytest.mark.parametrize("conditioning", ["projection", "planes"])
+def test_critic_sees_the_task(conditioning):
+    torch.manual_seed(0)
+    critic = ConditionalCritic(num_tasks=3, base=8, conditioning=conditioning)
+    if critic.embed is not None:
+        torch.nn.init.normal_(critic.embed.weight)
+    x = torch.randn(4, 3, 64, 64)
+    a, b = critic(x, torch.zeros(4, dtype=torch.long)), critic(x, torch.full((4,), 2))
+    assert a.shape == (4,) and not torch.allclose(a, b)
+    with pytest.raises(ValueError, match="batch norm"):
+        ConditionalCritic(num_tasks=3, base=8, norm="batch")
