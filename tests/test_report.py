@@ -96,7 +96,7 @@ def test_latex_uses_booktabs(report):
 def test_readme_states_ideal_source_and_missing(report):
     _, out, _ = report
     readme = (out / "README.md").read_text()
-    assert "α_ideal (accuracy): per task, the offline run(s) joint seed=1" in readme
+    assert "α_ideal (accuracy): per task, the offline run(s) joint seed 1 (mean over 1 seed)" in readme
     missing = next(line for line in readme.splitlines() if line.startswith("Missing:"))
     assert "cril seed=3 is partial (2 of 3 tasks)" in missing
     assert "joint has 1 seed, others up to 2 (missing seed 2)" in missing
@@ -106,7 +106,7 @@ def test_readme_states_ideal_source_and_missing(report):
 
 def test_summary_json_holds_the_numbers(report):
     _, out, summary = report
-    data = json.loads((out / "summary.json").read_text())
+    data = json.loads((out / "summary.json").read_text(), parse_constant=pytest.fail)
     finetune = data["methods"]["finetune"]["accuracy"]
     assert finetune["omega_base"]["mean"] == pytest.approx(0.15)
     assert finetune["omega_base"]["n"] == 2
@@ -175,9 +175,7 @@ def test_fewer_seeds_and_partial_only_methods_are_reported(tmp_path):
     write_run(tmp_path, results("tdgr", 1, [[0.9], [0.5, 0.8]]))
     data = assemble(tmp_path)
     assert list(data.selections) == ["finetune", "tdgr", "cril", "rehearsal"]
-    assert any(
-        line.startswith("finetune has 1 seed, others up to 2 (missing seed 2)") for line in data.missing
-    )
+    assert any(line.startswith("finetune has 1 seed, others up to 2 (missing seed 2)") for line in data.missing)
     assert any("tdgr seed=1 is partial (2 of 3 tasks)" in line for line in data.missing)
     tdgr = next(r for r in data.table1["accuracy"].rows if r.name == "tdgr")
     assert tdgr.mark == "†"

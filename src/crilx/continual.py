@@ -96,6 +96,9 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
     for stage in plan_stages(n, parts.strategy.offline)[state.stages_done :]:
         stage_t: dict[str, float] = {}
         clock = _Clock(stage_t)
+        parts.stream.begin_stage(stage.index, stage.tasks)
+        with clock("data"):
+            real = Trajectories.concat([parts.stream.training(j) for j in stage.tasks])
         ctx = StageContext(
             stage=stage.index,
             tasks=stage.tasks,
@@ -105,13 +108,11 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
             device=parts.device,
             seed=parts.seed * 1000 + stage.index,
             diag_dir=parts.run_dir / "replay" / f"task{stage.index + 1}",
+            new_episodes=real.num_episodes // len(stage.tasks),
             progress=parts.progress,
             log=lambda rec, s=stage.index: parts.logger.log({"stage": s, **rec}),
             heldout=lambda j: parts.stream.heldout(j, phase="diagnostics"),
         )
-        parts.stream.begin_stage(stage.index, stage.tasks)
-        with clock("data"):
-            real = Trajectories.concat([parts.stream.training(j) for j in stage.tasks])
         with clock("replay_generate"):
             replay = parts.strategy.before_task(ctx)
         parts.stream.record_replay(replay, parts.strategy.keeps_real_data)

@@ -10,6 +10,13 @@ Loss per frame (pixels in [-1, 1]): sum of squared errors / (2 sigma^2) + beta *
 i.e. a Gaussian likelihood with fixed standard deviation `sigma`. A small sigma
 weights detail (such as the one- or two-pixel reach goal) against the prior more.
 `steps` given to `fit` counts optimiser updates.
+
+The prior is per task, N(m_t, I): nothing forces a decoder to read its task input
+when the encoder can put the task's look into z instead (early in training it
+does), and then prior draws for one task would show another. m_t is kept at the
+running mean of task t's posterior means, which is the KL-optimal prior mean, so
+draws for task t land where task t's frames are encoded whichever path the
+decoder uses.
 """
 
 from __future__ import annotations
@@ -37,6 +44,16 @@ class ConditionalVAENet(nn.Module):
         self.encoder = DCGANEncoder(3, base, norm="batch")
         self.posterior = nn.Linear(self.encoder.feature_dim + num_tasks, 2 * z_dim)
         self.decoder = DCGANDecoder(z_dim + num_tasks, base, norm="batch")
+        self.register_buffer("prior_mean", torch.zeros(num_tasks, z_dim))
+
+    @torch.no_grad()
+    def update_prior(self, mu: torch.Tensor, task: torch.Tensor, momentum: float) -> None:
+        """Move m_t toward the mean of this batch's posterior means of task t; mu (B, z_dim), task (B,)."""
+        sums = torch.zeros_like(self.prior_mean).index_add_(0, task, mu)
+        counts = torch.bincount(task, minlength=self.num_tasks).to(mu.dtype)
+        seen = counts > 0
+        batch_mean = sums[seen] / counts[seen, None]
+        self.prior_mean[seen] = torch.lerp(self.prior_mean[seen], batch_mean, momentum)
 
     def encode(self, images: torch.Tensor, task: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         h = torch.cat([self.encoder(images).flatten(1), one_hot(task, self.num_tasks)], 1)
@@ -60,6 +77,7 @@ class ConditionalVAE:
         base_channels: int = 64,
         sigma: float = 0.1,
         beta: float = 1.0,
+        prior_momentum: float = 0.05,
         lr: float = 1e-3,
         betas: Sequence[float] = (0.9, 0.999),
         sample_batch: int = 256,
@@ -71,6 +89,7 @@ class ConditionalVAE:
         self.z_dim = z_dim
         self.recon_weight = 1.0 / (2.0 * sigma**2)
         self.beta = beta
+        self.prior_momentum = prior_momentum
         self.sample_batch = sample_batch
         self.log_every = log_every
         self.net = seeded(seed, lambda: dcgan_initialised(ConditionalVAENet(z_dim, num_tasks, base_channels))).to(
@@ -106,7 +125,9 @@ class ConditionalVAE:
             z = mu + torch.randn(mu.shape, generator=self.rng, device=self.device) * (0.5 * logvar).exp()
             recon = self.net.decode(z, task)
             sse = (recon - x).pow(2).flatten(1).sum(1).mean()
-            kl = 0.5 * (mu.pow(2) + logvar.exp() - 1.0 - logvar).sum(1).mean()
+            self.net.update_prior(mu.detach(), task, self.prior_momentum)
+            prior = self.net.prior_mean[task]
+            kl = 0.5 * ((mu - prior).pow(2) + logvar.exp() - 1.0 - logvar).sum(1).mean()
             loss = self.recon_weight * sse + self.beta * kl
             if not self.guard.check(loss, step):
                 continue
@@ -127,7 +148,7 @@ class ConditionalVAE:
         }
 
     def sample(self, n: int, task_id: int) -> np.ndarray:
-        """(n, 64, 64, 3) uint8: decoder means of prior draws for task `task_id`, `sample_batch` at a time."""
+        """(n, 64, 64, 3) uint8: decoder means of draws from task `task_id`'s prior, `sample_batch` at a time."""
         if not 0 <= task_id < self.num_tasks:
             raise ValueError(f"task_id {task_id} outside 0..{self.num_tasks - 1}")
         self.net.eval()
@@ -135,8 +156,9 @@ class ConditionalVAE:
         with torch.inference_mode():
             for i in range(0, n, self.sample_batch):
                 b = min(self.sample_batch, n - i)
-                z = torch.randn(b, self.z_dim, generator=self.sample_rng, device=self.device)
                 task = torch.full((b,), task_id, dtype=torch.long, device=self.device)
+                noise = torch.randn(b, self.z_dim, generator=self.sample_rng, device=self.device)
+                z = self.net.prior_mean[task] + noise
                 out.append(to_numpy(self.net.decode(z, task)))
         return np.concatenate(out) if out else np.zeros((0, 64, 64, 3), np.uint8)
 

@@ -15,7 +15,7 @@ n_critic = 5, lr 2e-4):
   (such as the reach goal) into the generator. `conditioning="planes"` concatenates
   one-hot planes to the critic's input instead.
 - The critic uses layer norm, not batch norm: the gradient penalty is per sample.
-  That also lets one critic pass score real, fake and interpolated frames together.
+  That also lets one critic pass score real and fake frames together.
 - Samples come from an exponential moving average of the generator weights (decay
   `ema_decay`, warmed up as min(decay, (1+k)/(10+k)) over generator steps k, so a short
   run is not dominated by its first weights), which removes the need to hand-pick a
@@ -183,8 +183,8 @@ class WGANGP:
             fake = self.gen(self._noise(b, self.rng), task)
         eps = torch.rand(b, 1, 1, 1, generator=self.rng, device=self.device)
         mixed = (eps * real + (1 - eps) * fake).requires_grad_(True)
-        scores = self.critic(torch.cat([real, fake, mixed]), task.repeat(3))
-        s_real, s_fake, s_mixed = scores.split(b)
+        s_real, s_fake = self.critic(torch.cat([real, fake]), task.repeat(2)).split(b)
+        s_mixed = self.critic(mixed, task)  # apart, so that the double backward runs over this third only
         (grad,) = torch.autograd.grad(s_mixed.sum(), mixed, create_graph=True)
         gp = (grad.flatten(1).norm(2, dim=1) - 1).pow(2).mean()
         distance = s_real.mean() - s_fake.mean()

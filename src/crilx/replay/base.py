@@ -37,6 +37,7 @@ class StageContext:
     device: torch.device
     seed: int
     diag_dir: Path
+    new_episodes: int = 0  # training demonstrations per task of this stage: replay this many per earlier task
     progress: bool = False
     log: Callable[[dict], None] = field(default=lambda d: None)
     heldout: Callable[[int], Trajectories] | None = None  # held-out real data of a task in `tasks` (diagnostics only)

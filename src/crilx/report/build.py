@@ -163,9 +163,9 @@ def choose_ideal(selections: Mapping[str, Selection], metric: str, fallback: str
     offline = [r for s in selections.values() for r in s.runs if r.offline and r.complete and r.matrix(metric)]
     value = _mean_rows([_last_row(r.matrix(metric)) for r in offline])
     if value is not None:
-        names = ", ".join(r.label for r in offline)
+        names = _labels(offline)
         line = (
-            f"α_ideal ({metric}): per task, the offline run(s) {names} (mean over {len(offline)} seed(s)); "
+            f"α_ideal ({metric}): per task, the offline run(s) {names} (mean over {_count(len(offline), 'seed')}); "
             "the Omegas divide each task's entry by its own α_ideal."
         )
         return IdealReference(metric, value, names, line)
@@ -173,10 +173,10 @@ def choose_ideal(selections: Mapping[str, Selection], metric: str, fallback: str
                 if r.complete and not r.offline and r.matrix(metric)]  # fmt: skip
     value = _mean_rows([_last_row(r.matrix(metric)) for r in stand_in])
     if value is not None:
-        names = ", ".join(r.label for r in stand_in)
+        names = _labels(stand_in)
         line = (
             f"α_ideal ({metric}): no offline run has {metric}; {fallback}'s last row stands in "
-            f"({names}, mean over {len(stand_in)} seed(s)); it is an upper bound, not the offline model."
+            f"({names}, mean over {_count(len(stand_in), 'seed')}); it is an upper bound, not the offline model."
         )
         return IdealReference(metric, value, names, line)
     line = f"α_ideal ({metric}): no offline run and no {fallback} run has {metric}; Omegas use α_ideal = 1 (not normalised)."
@@ -462,6 +462,16 @@ def _mean_rows(rows: Sequence[Row]) -> tuple[float | None, ...] | None:
     width = max((len(r) for r in rows), default=0)
     out = tuple(tables.stat(r[j] if j < len(r) else None for r in rows).mean for j in range(width))
     return out if any(v is not None for v in out) else None
+
+
+def _labels(runs: Sequence[Run]) -> str:
+    """'joint seed 1; rehearsal seeds 1, 2': runs named by method, then their seeds."""
+    by_method: dict[str, list[int]] = {}
+    for r in runs:
+        by_method.setdefault(r.method, []).append(r.seed)
+    return "; ".join(
+        f"{m} {'seed' if len(s) == 1 else 'seeds'} {', '.join(map(str, sorted(s)))}" for m, s in by_method.items()
+    )
 
 
 def _count(n: int, noun: str) -> str:

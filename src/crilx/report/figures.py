@@ -147,7 +147,7 @@ def success_bars_figure(
 ) -> Figure:
     """Grouped bars (one group per task plus 'all'), std error bars; the ceiling as a black tick."""
     fig = Figure(
-        figsize=(min(16.0, max(6.0, 1.0 + 0.3 * len(groups) * max(1, len(series)))), 4.2), layout="constrained"
+        figsize=(min(12.0, max(6.0, 1.0 + 0.25 * len(groups) * max(1, len(series)))), 4.5), layout="constrained"
     )
     ax = fig.add_subplot()
     x = np.arange(len(groups))

@@ -49,13 +49,14 @@ def _touches(tcp: np.ndarray, obj: np.ndarray, clearance: float) -> bool:
 
 
 def _path_hits(points: list[np.ndarray], obj: np.ndarray, clearance: float) -> bool:
-    """Whether the fingers touch the object anywhere along the path after its start, sampled every half step.
+    """Whether the fingers touch the object at any lattice point of the path after its start.
 
-    The start is left out so that a path may lead away from an object being pushed;
-    half-step samples cannot skip over the object, which is wider than a step.
+    The tcp stands only on the 1 cm lattice of unit moves, and a finger plate plus the
+    clearance on both sides is wider than a step, so no object is skipped over; the
+    start is left out so that a path may lead away from an object being pushed.
     """
     for a, b in zip(points, points[1:]):
-        n = max(1, int(np.ceil(np.max(np.abs(b - a)) / (STEP / 2))))
+        n = max(1, int(np.ceil(np.max(np.abs(b - a)) / STEP - 0.1)))
         if any(_touches(a + (b - a) * k / n, obj, clearance) for k in range(1, n + 1)):
             return True
     return False
@@ -82,14 +83,14 @@ class SlidingPushExpert:
 
     version: str = "1"
     object_radius: float = 0.02
-    push_z: float = 0.011  # tcp height while pushing (the fingertips 1 cm above the table)
-    clear_z: float = 0.06  # tcp height at which the fingers pass over the object
+    push_dz: float = -0.008  # tcp height while pushing, from the object's centre (fingertips ~1 cm above the table)
+    clear_dz: float = 0.04  # tcp height, from the object's centre, at which the fingers pass over it
     clearance: float = 0.024  # object half-width plus a margin, for path checks
     aim_tol: float = 0.006
     start_tol: float = 0.02
     done_tol: float = 0.008
 
-    def object_xy(self, env: DiscreteEnv) -> np.ndarray:
+    def object_pos(self, env: DiscreteEnv) -> np.ndarray:
         raise NotImplementedError
 
     def goal_xy(self, env: DiscreteEnv) -> np.ndarray:
@@ -100,13 +101,14 @@ class SlidingPushExpert:
 
     # -- decisions --------------------------------------------------------------
     def act(self, env: DiscreteEnv, frame: np.ndarray) -> int:
-        obj, goal, tcp = self.object_xy(env), self.goal_xy(env), env.tcp
-        pose = self._pose(obj, goal)
+        obj, goal, tcp = self.object_pos(env), self.goal_xy(env), env.tcp
+        pose = self._pose(obj[:2], goal)
         if pose is None:
             return STOP
-        if self._in_contact_zone(tcp, obj, pose):
+        push_z = obj[2] + self.push_dz
+        if self._in_contact_zone(tcp, push_z, pose):
             return self._push(tcp, pose)
-        return self._travel(tcp, obj, pose)
+        return self._travel(tcp, obj, push_z, pose)
 
     def _pose(self, obj: np.ndarray, goal: np.ndarray) -> PushPose | None:
         err = goal - obj
@@ -130,12 +132,12 @@ class SlidingPushExpert:
         ready[axis] -= sign * (STEP + 0.005)
         return PushPose(axis, sign, contact, ready)
 
-    def _in_contact_zone(self, tcp: np.ndarray, obj: np.ndarray, pose: PushPose) -> bool:
+    def _in_contact_zone(self, tcp: np.ndarray, push_z: float, pose: PushPose) -> bool:
         """Low, roughly aligned and behind the object along the push axis."""
         other = 1 - pose.axis
         behind = pose.sign * (pose.contact[pose.axis] - tcp[pose.axis]) >= -0.015
         aligned = abs(tcp[other] - pose.contact[other]) <= 0.016
-        return bool(abs(tcp[2] - self.push_z) <= self.aim_tol and behind and aligned)
+        return bool(abs(tcp[2] - push_z) <= self.aim_tol and behind and aligned)
 
     def _push(self, tcp: np.ndarray, pose: PushPose) -> int:
         other = 1 - pose.axis
@@ -144,16 +146,16 @@ class SlidingPushExpert:
             return _move(other, off)
         return _move(pose.axis, pose.sign)
 
-    def _travel(self, tcp: np.ndarray, obj: np.ndarray, pose: PushPose) -> int:
+    def _travel(self, tcp: np.ndarray, obj: np.ndarray, push_z: float, pose: PushPose) -> int:
         target = pose.ready
         here = tcp[:2]
         err = target - here
         if np.all(np.abs(err) <= self.aim_tol):
-            return _move(2, self.push_z - tcp[2])
-        if tcp[2] >= self.clear_z - self.aim_tol:
+            return _move(2, push_z - tcp[2])
+        if tcp[2] >= obj[2] + self.clear_dz - self.aim_tol:
             return _move(0, err[0]) if abs(err[0]) > self.aim_tol else _move(1, err[1])
         for path in self._flat_paths(here, target):
-            if not _path_hits(path, obj, self.clearance):
+            if not _path_hits(path, obj[:2], self.clearance):
                 step = path[1] - path[0]
                 axis = int(np.argmax(np.abs(step)))
                 return _move(axis, step[axis])
@@ -184,8 +186,8 @@ class PushExpert(SlidingPushExpert):
 
     version: str = "1"
 
-    def object_xy(self, env: DiscreteEnv) -> np.ndarray:
-        return np.asarray(env.unwrapped._get_pos_objects()[:2], np.float64)
+    def object_pos(self, env: DiscreteEnv) -> np.ndarray:
+        return np.asarray(env.unwrapped._get_pos_objects(), np.float64)
 
     def goal_xy(self, env: DiscreteEnv) -> np.ndarray:
         return np.asarray(env.unwrapped._target_pos[:2], np.float64)

@@ -21,9 +21,11 @@ class SweepIntoExpert(SlidingPushExpert):
 
     version: str = "1"
     clearance: float = 0.03
+    start_tol: float = 0.01
+    done_tol: float = 0.006
 
-    def object_xy(self, env: DiscreteEnv) -> np.ndarray:
-        return np.asarray(env.unwrapped._get_pos_objects()[:2], np.float64)
+    def object_pos(self, env: DiscreteEnv) -> np.ndarray:
+        return np.asarray(env.unwrapped._get_pos_objects(), np.float64)
 
     def goal_xy(self, env: DiscreteEnv) -> np.ndarray:
         return np.asarray(env.unwrapped._target_pos[:2], np.float64)

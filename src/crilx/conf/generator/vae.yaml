@@ -1,0 +1,8 @@
+# Task-conditional convolutional VAE: a cheaper, stable alternative generator.
+name: vae
+steps: ${budget.generator_steps}
+batch_size: ${budget.generator_batch}
+z_dim: 64
+base_channels: 64
+beta: 1.0
+lr: 1.0e-3

@@ -1,0 +1,13 @@
+# Task-conditional WGAN-GP (DCGAN-shaped generator and critic), as in the paper; sampled from EMA weights.
+name: wgangp
+steps: ${budget.generator_steps}      # critic steps (n_critic of them per generator step)
+batch_size: ${budget.generator_batch}
+z_dim: 100
+base_channels: 64
+lambda_gp: 10.0
+n_critic: 5
+lr: 2.0e-4
+betas: [0.0, 0.9]
+critic_norm: layer
+conditioning: projection
+ema_decay: 0.999

@@ -1,0 +1,7 @@
+# @package _global_
+defaults:
+  - override /replay: dgr
+  - override /generator: wgangp
+
+method:
+  name: dgr

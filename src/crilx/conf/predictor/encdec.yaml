@@ -1,0 +1,9 @@
+# The paper's action- and task-conditioned encoder-decoder next-frame predictor (MSE loss).
+name: encdec
+steps: ${budget.predictor_steps}
+batch_size: ${budget.predictor_batch}
+base_channels: 64
+code_dim: 64
+embed_dim: 64
+residual: true
+lr: 2.0e-4

@@ -1,0 +1,51 @@
+"""sweep-v3: push the cube along +x across the table to the goal at its right-hand side.
+
+With the gripper effort fixed at 0 the cube cannot be held, so it is pushed with one
+open finger (the fingers sit 5 cm either side of the tool-centre point along y): the
+centre is put 5 cm to the cube's -y side, so that the +y finger lines up with the
+cube, lowered behind it and driven along +x. Only the lower part of the finger
+touches the 4 cm cube. Meta-World counts the sweep once the cube is within 5 cm of
+the goal.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from crilx.experts.base import EXPERTS
+from crilx.experts.waypoint import Waypoint, WaypointExpert
+from crilx.sim.env import DiscreteEnv
+
+# tool-centre point relative to the cube before the push: behind it in x, finger on its centre line
+BEHIND = np.array([-0.045, -0.05, 0.0])
+# pushing height of the tool-centre point (the cube stands 4 cm tall on the table; within the 1 cm tolerance)
+PUSH_Z = 0.015
+# the finger follows the cube's sideways drift this closely (a pusher on the centre line is unstable)
+TRACK_TOL = 0.004
+# push this far past the goal so the push never stops short of the success radius
+OVERSHOOT = 0.03
+
+
+@EXPERTS.register("sweep-v3")
+@dataclass
+class SweepExpert(WaypointExpert):
+    version: str = "1"
+
+    def plan(self, env: DiscreteEnv) -> list[Waypoint]:
+        u = env.unwrapped
+        cube = np.asarray(u._get_pos_objects(), np.float64).copy()
+        start = cube + BEHIND
+        over = np.array([start[0], start[1], env.tcp[2]])
+        low = np.array([start[0], start[1], PUSH_Z])
+        end_x = float(u._target_pos[0] + BEHIND[0] + OVERSHOOT)
+
+        def pushing(e: DiscreteEnv) -> np.ndarray:
+            live = np.asarray(e.unwrapped._get_pos_objects(), np.float64)
+            return np.array([end_x, live[1] + BEHIND[1], PUSH_Z])
+        return [
+            Waypoint(lambda e: over, order="xy"),
+            Waypoint(lambda e: low, order="z"),
+            Waypoint(pushing, order="yx", tol=TRACK_TOL),
+        ]

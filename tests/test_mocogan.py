@@ -1,0 +1,178 @@
+"""MoCoGAN video generator: training runs and resumes exactly, sampling honours task and lengths."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from crilx.models.mocogan import EpisodeBank, MoCoGAN
+from crilx.models.registry import GENERATORS
+from crilx.train.guard import DivergenceError
+from crilx.trajectories import Trajectories
+
+TINY = dict(gen_base=4, critic_base=4, clip_len=13, n_critic=2, dim_content=6, dim_motion=4)
+LOSSES = ("loss_critic", "loss_generator", "wdist_image", "wdist_video", "gp_image", "gp_video")
+
+
+def moving_squares(num_episodes: int = 6, num_tasks: int = 2, seed: int = 0) -> Trajectories:
+    """Episodes of 20..30 frames: a square sliding right, coloured by task (red, green, ...)."""
+    rng = np.random.default_rng(seed)
+    episodes, tasks = [], []
+    for e in range(num_episodes):
+        length, task, row = int(rng.integers(20, 31)), e % num_tasks, int(rng.integers(0, 54))
+        frames = np.zeros((length, 64, 64, 3), np.uint8)
+        for t in range(length):
+            frames[t, row : row + 10, t : t + 10, task % 3] = 255
+        actions = np.ones(length, np.int64)
+        actions[-1] = 0
+        episodes.append((frames, actions))
+        tasks.append(task)
+    return Trajectories.from_episodes(episodes, tasks)
+
+
+@pytest.fixture(autouse=True)
+def one_thread():
+    """Conv3d double-backward is slow under thread contention; one thread keeps each test to seconds."""
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(before)
+
+
+@pytest.fixture(scope="module")
+def trajs() -> Trajectories:
+    return moving_squares()
+
+
+def build(seed: int = 0, **over) -> MoCoGAN:
+    return GENERATORS.build("mocogan", num_tasks=2, device="cpu", seed=seed, **{**TINY, **over})
+
+
+def losses(result: dict) -> dict:
+    return {k: result[k] for k in LOSSES}
+
+
+def test_registered_and_validates_hyperparameters() -> None:
+    assert isinstance(build(), MoCoGAN)
+    with pytest.raises(TypeError):
+        build(no_such_option=1)
+    with pytest.raises(ValueError, match="clip_len"):
+        build(clip_len=8)
+
+
+def test_fit_reports_finite_losses_and_logs(trajs: Trajectories) -> None:
+    logged: list[dict] = []
+    result = build(log_every=1).fit(trajs, steps=2, batch_size=2, log=logged.append)
+    assert result["steps"] == 2 and result["recoveries"] == 0
+    assert all(np.isfinite(result[k]) for k in LOSSES)
+    assert result["clips_per_s"] > 0
+    assert [d["step"] for d in logged] == [1, 2]
+    assert "loss_generator" in logged[1] and "loss_generator" not in logged[0]  # n_critic = 2
+
+
+def test_fit_rejects_unknown_task(trajs: Trajectories) -> None:
+    bad = Trajectories(trajs.frames, trajs.actions, trajs.episode_ends, trajs.task + 1)
+    with pytest.raises(ValueError, match="task ids"):
+        build().fit(bad, steps=1, batch_size=2)
+
+
+def test_sample_trajectories_shapes_lengths_and_count() -> None:
+    model = build()
+    out = model.sample_trajectories(3, task_id=1, lengths=np.array([1, 7, 30]))
+    assert [o.shape for o in out] == [(1, 64, 64, 3), (7, 64, 64, 3), (30, 64, 64, 3)]
+    assert all(o.dtype == np.uint8 for o in out)
+    assert model.sample(4, task_id=0).shape == (4, 64, 64, 3)
+    assert model.sample_trajectories(0, 0, []) == []
+    with pytest.raises(ValueError):
+        model.sample_trajectories(2, 0, [5])
+    with pytest.raises(ValueError):
+        model.sample_trajectories(1, 2, [5])
+
+
+def test_sampling_depends_on_task_and_is_per_trajectory() -> None:
+    model = build()
+    state = model.state_dict()
+    a = model.sample_trajectories(2, task_id=0, lengths=[10, 4])
+    model.load_state_dict(state)
+    b = model.sample_trajectories(2, task_id=1, lengths=[10, 4])
+    model.load_state_dict(state)
+    c = model.sample_trajectories(2, task_id=0, lengths=[10, 10])
+    assert not np.array_equal(a[0], b[0])  # same noise, other task: other frames
+    # a trajectory does not depend on the others' lengths (only requested steps are rendered, eval-mode norm)
+    np.testing.assert_array_equal(a[0], c[0])
+    np.testing.assert_array_equal(a[1], c[1][:4])
+
+
+def test_latents_carry_the_task_one_hot() -> None:
+    model = build()
+    task = torch.tensor([0, 1, 1])
+    z = model.generator.latents(task, 5, torch.Generator().manual_seed(0))
+    assert z.shape == (3, 5, model.generator.latent_dim)
+    torch.testing.assert_close(z[:, :, -2:], torch.eye(2)[task][:, None, :].expand(-1, 5, -1))
+    content = z[:, :, : model.cfg.dim_content]
+    torch.testing.assert_close(content, content[:, :1].expand_as(content))  # one content code per clip
+
+
+def test_state_dict_round_trip_gives_identical_next_losses(trajs: Trajectories) -> None:
+    model = build()
+    model.fit(trajs, steps=1, batch_size=2)  # odd step count: the n_critic phase must survive the round trip
+    state = model.state_dict()
+    first = model.fit(trajs, steps=2, batch_size=2)
+    resumed = build(seed=123)
+    resumed.load_state_dict(state)
+    second = resumed.fit(trajs, steps=2, batch_size=2)
+    assert losses(first) == losses(second)
+    np.testing.assert_array_equal(model.sample(2, 1), resumed.sample(2, 1))
+    with pytest.raises(ValueError):
+        build(gen_base=8).load_state_dict(state)
+
+
+def test_seeded_training_is_reproducible_and_sampling_does_not_perturb_it(trajs: Trajectories) -> None:
+    a, b, c = build(seed=5), build(seed=5), build(seed=6)
+    b.sample_trajectories(3, 0, [12, 3, 8])
+    ra, rb, rc = (m.fit(trajs, steps=2, batch_size=2) for m in (a, b, c))
+    assert losses(ra) == losses(rb)
+    assert losses(ra) != losses(rc)
+
+
+def test_episode_bank_gathers_contiguous_clips_padded_with_the_last_frame() -> None:
+    lengths = [5, 20, 14]
+    episodes = []
+    for e, length in enumerate(lengths):
+        frames = np.zeros((length, 64, 64, 3), np.uint8)
+        frames[..., 0] = np.arange(length)[:, None, None]  # time step
+        frames[..., 1] = e  # episode id
+        episodes.append((frames, np.ones(length, np.int64)))
+    bank = EpisodeBank(Trajectories.from_episodes(episodes, [0, 1, 0]), torch.device("cpu"))
+    rng = torch.Generator().manual_seed(0)
+    ep = bank.episodes(64, rng)
+    clips = bank.clips(ep, 13, rng)  # (B, 3, T, 64, 64)
+    assert clips.shape == (64, 3, 13, 64, 64)
+    values = ((clips[:, :, :, 0, 0] + 1) * 127.5).round().long()  # (B, 3, T)
+    for i, e in enumerate(ep.tolist()):
+        t, who = values[i, 0], values[i, 1]
+        assert (who == e).all()
+        expected = torch.clamp(t[0] + torch.arange(13), max=lengths[e] - 1)
+        assert torch.equal(t, expected) and t[0] <= max(lengths[e] - 13, 0)
+    frames = bank.frames_at(ep, rng)
+    steps = ((frames[:, 0, 0, 0] + 1) * 127.5).round().long()
+    assert (steps < torch.as_tensor(lengths)[ep]).all()
+    assert set(ep.tolist()) == {0, 1, 2}
+
+
+def test_non_finite_training_raises_divergence_error(trajs: Trajectories) -> None:
+    model = build(max_retries=1)
+    with torch.no_grad():
+        next(model.generator.parameters()).fill_(float("nan"))
+    with pytest.raises(DivergenceError):
+        model.fit(trajs, steps=4, batch_size=2)
+
+
+def test_memory_counts_the_generator_only() -> None:
+    model = build()
+    gen = sum(t.numel() * 4 for t in [*model.generator.parameters(), *model.generator.buffers()])
+    gen -= sum(4 for n, _ in model.generator.named_buffers() if n.endswith("num_batches_tracked"))
+    gen += sum(8 for n, _ in model.generator.named_buffers() if n.endswith("num_batches_tracked"))
+    assert model.memory_bytes() == gen
+    assert model.memory_bytes() > 0
