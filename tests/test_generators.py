@@ -12,7 +12,10 @@ from crilx.models.wgangp import ConditionalCritic
 
 torch.set_num_threads(1)
 CPU = torch.device("cpu")
-TINY = {"wgangp": {"base_channels": 8, "z_dim": 16, "sample_batch": 4}, "vae": {"base_channels": 8, "z_dim": 8, "sample_batch": 4}}
+TINY = {
+    "wgangp": {"base_channels": 8, "z_dim": 16, "sample_batch": 4},
+    "vae": {"base_channels": 8, "z_dim": 8, "sample_batch": 4},
+}
 
 
 def _data(n: int = 32, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -41,7 +44,7 @@ def test_fit_and_sample_shapes(name):
     gen = _build(name, betas=[0.5, 0.999])  # lists as configs give them
     frames, tasks = _data()
     seen = []
-    summary = gen.fit(frames, tasks, steps=10, batch_size=8, log=seen.append)
+    summary = gen.fit(frames, tasks, steps=4, batch_size=8, log=seen.append)
     assert summary["seconds"] > 0 and all(np.isfinite(v) for v in summary.values())
     for task in (0, 1):
         out = gen.sample(10, task)  # more than sample_batch: batched

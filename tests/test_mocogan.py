@@ -59,6 +59,9 @@ def test_registered_and_validates_hyperparameters() -> None:
         build(no_such_option=1)
     with pytest.raises(ValueError, match="clip_len"):
         build(clip_len=8)
+    wide_video = build(video_critic_base=8)
+    assert wide_video.video_critic.net[0].out_channels == 8
+    assert wide_video.image_critic.encoder.net[0].out_channels == TINY["critic_base"]
 
 
 def test_fit_reports_finite_losses_and_logs(trajs: Trajectories) -> None:

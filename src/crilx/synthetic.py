@@ -1,9 +1,10 @@
-"""A synthetic task family drawn in code: a white square chases a red goal on a task-coloured background.
+"""A synthetic task family drawn in code: a white square moves to a red goal on a task-coloured background.
 
-Tasks differ in background colour and in the expert's axis order (x then y, or
-y then x), so two tasks give conflicting labels for the same layout: a policy
-that forgets task 1 while learning task 2 measurably loses accuracy on it, which
-makes the family a test bed for forgetting that runs in milliseconds.
+Each task has its own fixed goal corner and background colour, and the expert
+moves along x, then y. The same square position therefore calls for different
+moves in different tasks: a policy that forgets task 1 while learning task 2
+measurably loses accuracy on it, while one that still sees the background colour
+can keep both. A test bed for forgetting that learns in seconds.
 """
 
 from __future__ import annotations
@@ -15,14 +16,15 @@ import numpy as np
 from crilx.sim.actions import STOP
 from crilx.trajectories import Trajectories
 
-STEP = 4  # pixels per move
+STEP = 8  # pixels per move (and the size of the squares): large enough for a small CNN to see
 SIZE = 64
 
+# name -> (background colour, goal cell (x, y))
 TASKS = {
-    "synth-red": ((110, 30, 30), "xy"),
-    "synth-green": ((30, 110, 30), "yx"),
-    "synth-blue": ((30, 30, 110), "xy"),
-    "synth-yellow": ((110, 110, 30), "yx"),
+    "synth-red": ((110, 30, 30), (1, 1)),
+    "synth-green": ((30, 110, 30), (6, 6)),
+    "synth-blue": ((30, 30, 110), (6, 1)),
+    "synth-yellow": ((110, 110, 30), (1, 6)),
 }
 
 
@@ -35,17 +37,16 @@ class SyntheticEnv:
     def __post_init__(self) -> None:
         if self.task not in TASKS:
             raise ValueError(f"unknown synthetic task '{self.task}'; known: {', '.join(TASKS)}")
-        self.colour, self.order = TASKS[self.task]
+        self.colour, goal = TASKS[self.task]
+        self.goal = np.asarray(goal, np.int64) * STEP
         self.pos = np.zeros(2, np.int64)
-        self.goal = np.zeros(2, np.int64)
 
     def reset(self, seed: int) -> np.ndarray:
         rng = np.random.default_rng(seed)
         cells = SIZE // STEP
-        self.pos = rng.integers(1, cells - 1, 2) * STEP
-        self.goal = rng.integers(1, cells - 1, 2) * STEP
-        while np.abs(self.goal - self.pos).sum() < 6 * STEP:
-            self.goal = rng.integers(1, cells - 1, 2) * STEP
+        self.pos = rng.integers(0, cells, 2) * STEP
+        while np.abs(self.goal - self.pos).sum() < 3 * STEP:
+            self.pos = rng.integers(0, cells, 2) * STEP
         return self.render()
 
     @property
@@ -81,8 +82,7 @@ class SyntheticExpert:
 
     def act(self, env: SyntheticEnv, frame: np.ndarray) -> int:
         err = env.goal - env.pos
-        for name in env.order:
-            axis = 0 if name == "x" else 1
+        for axis in (0, 1):
             if err[axis] != 0:
                 return 1 + 2 * axis + (0 if err[axis] > 0 else 1)
         return STOP

@@ -279,7 +279,7 @@ def collect(
             lock.release()
 
     with ExitStack() as stack:
-        stack.callback(lambda: [release(s) for _, s in mine])
+        stack.callback(lambda: [locks.pop(k).release() for k in list(locks)])
         for i, spec in missing:  # never block while holding a lock: take what is free, wait for the rest later
             lock = store.lock(spec)
             try:
@@ -308,7 +308,12 @@ def collect(
 
 
 def expert_report(
-    tasks: list[str], episodes: int, seed: int = 0, workers: int = 2, env: EnvSettings | None = None
+    tasks: list[str],
+    episodes: int,
+    seed: int = 0,
+    workers: int = 2,
+    env: EnvSettings | None = None,
+    progress: bool = False,
 ) -> list[dict[str, Any]]:
     """Per task: the expert's success rate and episode lengths on `episodes` fresh resets.
 
@@ -324,7 +329,11 @@ def expert_report(
     ex = _executor(workers)
     try:
         futs = [ex.submit(_check, t, env, episode_seed(seed, t, "check", k)) for t, k in jobs]
-        results = [f.result() for f in futs]
+        from tqdm import tqdm
+
+        results = [
+            f.result() for f in tqdm(futs, desc="expert check", unit="ep", disable=not progress, file=sys.stderr)
+        ]
     finally:
         ex.shutdown(wait=True, cancel_futures=True)
     report = []
@@ -371,5 +380,10 @@ def spec_for_task(task: str, cfg: Any) -> DemoSpec:
 
 
 def specs_from_config(cfg: Any) -> list[DemoSpec]:
-    """The specs of the configured task sequence; the training run and `crilx-data collect` share them."""
-    return [spec_for_task(str(t), cfg) for t in cfg.task_sequence.tasks]
+    """The specs of the configured task sequence (after the preset's limit), in sequence order.
+
+    The training run and `crilx-data collect` both call this, so they ask for the very same data.
+    """
+    from crilx.config import tasks_of
+
+    return [spec_for_task(str(t), cfg) for t in tasks_of(cfg)]

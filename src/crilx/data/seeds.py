@@ -10,8 +10,6 @@ import hashlib
 
 import numpy as np
 
-PURPOSES = ("demo", "eval", "check")
-
 
 def stable_hash(text: str) -> int:
     """A 32-bit hash of `text` that is the same in every process (Python's `hash` is salted per process)."""
@@ -19,12 +17,13 @@ def stable_hash(text: str) -> int:
 
 
 def episode_seed(base_seed: int, task: str, purpose: str, index: int) -> int:
-    """The reset seed of episode `index` of `task` for `purpose` ("demo", "eval", "check").
+    """The reset seed of episode `index` of `task` for `purpose`.
 
-    The result fits in 32 bits, as Meta-World's seeding requires.
+    Purposes in use: "demo" (demonstrations), "eval" (closed-loop evaluation), "check"
+    (expert checks). The result fits in 32 bits, as Meta-World's seeding requires.
     """
-    if purpose not in PURPOSES:
-        raise ValueError(f"unknown seed purpose '{purpose}'; known: {', '.join(PURPOSES)}")
+    if not purpose:
+        raise ValueError("a seed purpose is required")
     if base_seed < 0 or index < 0:
         raise ValueError("base_seed and index must be non-negative")
     ss = np.random.SeedSequence([int(base_seed), stable_hash(task), stable_hash(purpose), int(index)])

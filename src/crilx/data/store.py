@@ -206,10 +206,12 @@ class DemoStore:
             raise ValueError(f"spec wants {spec.episodes} episodes, got {len(episodes)}")
         final = self.path(spec)
         final.parent.mkdir(parents=True, exist_ok=True)
-        for stale in final.parent.glob(f".{final.name}.tmp-*"):  # left by a killed writer (we hold the lock)
-            shutil.rmtree(stale, ignore_errors=True)
+        for pattern in (f".{final.name}.tmp-*", f".{final.name}.old-*"):  # left by a killed writer; we hold the lock
+            for stale in final.parent.glob(pattern):
+                shutil.rmtree(stale, ignore_errors=True)
         tmp = Path(tempfile.mkdtemp(dir=final.parent, prefix=f".{final.name}.tmp-"))
         try:
+            tmp.chmod(0o755)  # mkdtemp makes it private; the store is meant to be shared
             arrays = {
                 "frames": np.concatenate([e.frames for e in episodes]).astype(np.uint8, copy=False),
                 "actions": np.concatenate([e.actions for e in episodes]).astype(np.int64, copy=False),

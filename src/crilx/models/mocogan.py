@@ -60,7 +60,9 @@ class MoCoGANConfig:
     gen_base: int = 64
     """frame generator width: 8x this at 4x4, halving to this at 32x32"""
     critic_base: int = 64
-    """width of both critics: this at 32x32, doubling to 8x at 4x4"""
+    """width of the image critic: this at 32x32, doubling to 8x at 4x4"""
+    video_critic_base: int | None = None
+    """width of the video critic (default: critic_base); its 3D gradient penalty dominates a step's cost"""
     lr: float = 2e-4
     betas: tuple[float, float] = (0.5, 0.9)
     gp_lambda: float = 10.0
@@ -141,7 +143,7 @@ class MoCoGAN:
             torch.manual_seed(seed)
             self.generator = VideoGenerator(num_tasks, cfg.dim_content, cfg.dim_motion, cfg.gen_base)
             self.image_critic = ImageCritic(num_tasks, cfg.critic_base)
-            self.video_critic = VideoCritic(num_tasks, cfg.critic_base)
+            self.video_critic = VideoCritic(num_tasks, cfg.video_critic_base or cfg.critic_base)
         for m in self._modules():
             m.to(self.device)
         self.opt_g = torch.optim.Adam(self.generator.parameters(), lr=cfg.lr, betas=cfg.betas)

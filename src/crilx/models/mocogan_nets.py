@@ -13,6 +13,8 @@ layer norm, since the WGAN-GP penalty is defined per sample.
 
 from __future__ import annotations
 
+import itertools
+
 import torch
 from torch import nn
 
@@ -131,7 +133,7 @@ class VideoCritic(nn.Module):
         super().__init__()
         chans = [3, base, base * 2, base * 4, base * 8]
         layers: list[nn.Module] = []
-        for i, (cin, cout) in enumerate(zip(chans[:-1], chans[1:])):
+        for i, (cin, cout) in enumerate(itertools.pairwise(chans)):
             layers.append(nn.Conv3d(cin, cout, 4, stride=(1, 2, 2), padding=(0, 1, 1), bias=i == 0))
             if i:
                 layers.append(nn.GroupNorm(1, cout))

@@ -12,6 +12,10 @@ bottleneck would otherwise blur away; since rolled-out frames are fed back as
 inputs, a blurred goal would be lost for the rest of the trajectory. At
 initialisation the change is near zero, so the untrained predictor copies its
 input, the honest baseline.
+
+Weights start from PyTorch's default initialisation, not DCGAN's N(0, 0.02): that
+one is tuned for adversarial training, and a regression from so small weights
+learns several times slower here.
 """
 
 from __future__ import annotations
@@ -25,7 +29,7 @@ from torch import nn
 from tqdm.auto import tqdm
 
 from crilx.models.convert import frames_to_device, to_tensor, uint8_to_float
-from crilx.models.dcgan import DCGANDecoder, DCGANEncoder, dcgan_initialised, make_generator, num_bytes, one_hot, seeded
+from crilx.models.dcgan import DCGANDecoder, DCGANEncoder, make_generator, num_bytes, one_hot, seeded
 from crilx.models.registry import PREDICTORS, LogFn
 from crilx.train.guard import DivergenceGuard
 from crilx.trajectories import Trajectories
@@ -52,6 +56,11 @@ class EncoderDecoder(nn.Module):
             nn.Linear(num_tasks + num_actions, embed_dim), nn.ReLU(True), nn.Linear(embed_dim, embed_dim)
         )
         self.decoder = DCGANDecoder(code_dim + embed_dim, base, norm=norm, out_activation=not residual)
+        if residual:  # start as the identity: a near-zero change
+            last = self.decoder.net[-1]
+            with torch.no_grad():
+                last.weight.mul_(0.01)
+                last.bias.zero_()
 
     def forward(self, frames: torch.Tensor, actions: torch.Tensor, tasks: torch.Tensor) -> torch.Tensor:
         cond = torch.cat([one_hot(tasks, self.num_tasks), one_hot(actions, self.num_actions)], 1)
@@ -85,10 +94,7 @@ class EncDecPredictor:
         self.eval_batch = eval_batch
         self.log_every = log_every
         self.net = seeded(
-            seed,
-            lambda: dcgan_initialised(
-                EncoderDecoder(num_tasks, num_actions, base_channels, code_dim, embed_dim, norm, residual)
-            ),
+            seed, lambda: EncoderDecoder(num_tasks, num_actions, base_channels, code_dim, embed_dim, norm, residual)
         ).to(self.device)
         self.opt = torch.optim.Adam(self.net.parameters(), lr=lr, betas=(float(betas[0]), float(betas[1])))
         self.rng = make_generator(self.device, seed)

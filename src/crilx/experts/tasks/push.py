@@ -1,18 +1,18 @@
-"""push-v3: slide the puck to the goal with the (open, effort-0) fingers, one axis at a time.
+"""push-v3: slide the puck to the goal with the open (effort-0) fingers, one axis at a time.
 
-With zero gripper effort the two finger plates stand 10 cm apart along y, so an
-object cannot be grasped; it is pushed instead. A push along x uses the narrow
-x-facing edge of the +y finger centred on the object; a push along +y uses that
-finger's flat outer face. Every decision re-reads the object, so the expert
-re-aims as the object drifts, and it travels between push poses on paths that
-keep both fingers clear of the object (lifting over it only when no flat path is
-free). The tool-centre point moves on a 1 cm lattice (one unit move each), which
-is why aims use a tolerance a little over half a centimetre.
+With zero gripper effort the two fingers stand 10 cm apart along y, so an object
+cannot be grasped; it is pushed instead. A push along x uses the narrow x-facing
+edge of the +y finger, centred on the object; a push along +y uses a finger's flat
+y-facing side. Every decision re-reads the object, so the expert re-aims as the
+object drifts, and it travels between push poses on paths that keep both fingers
+clear of the object (lifting over it only when no flat path is free). The
+tool-centre point moves on a 1 cm lattice (one unit move each), which is why aims
+use a tolerance a little over half a centimetre.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -22,10 +22,14 @@ from crilx.sim.env import DiscreteEnv
 
 STEP = 0.01  # mocap travel of one unit move
 
-# finger plates relative to the tool-centre point (Sawyer gripper at effort 0)
-FINGER_OFFSET_Y = 0.05
+# each finger (claw plus pad) spans these distances from the tcp along y, and +-FINGER_HALF_X along x
+FINGER_INNER_Y = 0.044
+FINGER_OUTER_Y = 0.054
 FINGER_HALF_X = 0.015
-FINGER_HALF_Y = 0.004
+
+# y offsets from the tcp of the two finger sides that face +y, and so can push along +y
+PLUS_FINGER_OUTER = FINGER_OUTER_Y  # the +y finger's far side: the object ahead of both fingers
+MINUS_FINGER_INNER = -FINGER_INNER_Y  # the -y finger's inner side: the object between the fingers
 
 
 def _move(axis: int, sign: float) -> int:
@@ -33,15 +37,13 @@ def _move(axis: int, sign: float) -> int:
 
 
 def _finger_boxes(x: float, y: float) -> list[tuple[float, float, float, float]]:
-    """(x0, x1, y0, y1) of both finger plates for a tool-centre point at (x, y)."""
-    return [
-        (x - FINGER_HALF_X, x + FINGER_HALF_X, y + s * FINGER_OFFSET_Y - FINGER_HALF_Y, y + s * FINGER_OFFSET_Y + FINGER_HALF_Y)
-        for s in (1.0, -1.0)
-    ]
+    """(x0, x1, y0, y1) of both fingers for a tool-centre point at (x, y)."""
+    x0, x1 = x - FINGER_HALF_X, x + FINGER_HALF_X
+    return [(x0, x1, y + FINGER_INNER_Y, y + FINGER_OUTER_Y), (x0, x1, y - FINGER_OUTER_Y, y - FINGER_INNER_Y)]
 
 
 def _touches(tcp: np.ndarray, obj: np.ndarray, clearance: float) -> bool:
-    """Whether a finger plate comes within `clearance` of the object's centre (per axis) with the tcp at `tcp` (xy)."""
+    """Whether a finger comes within `clearance` of the object's centre (per axis) with the tcp at `tcp` (xy)."""
     return any(
         x0 < obj[0] + clearance and x1 > obj[0] - clearance and y0 < obj[1] + clearance and y1 > obj[1] - clearance
         for x0, x1, y0, y1 in _finger_boxes(*tcp)
@@ -51,11 +53,11 @@ def _touches(tcp: np.ndarray, obj: np.ndarray, clearance: float) -> bool:
 def _path_hits(points: list[np.ndarray], obj: np.ndarray, clearance: float) -> bool:
     """Whether the fingers touch the object at any lattice point of the path after its start.
 
-    The tcp stands only on the 1 cm lattice of unit moves, and a finger plate plus the
+    The tcp stands only on the 1 cm lattice of unit moves, and a finger plus the
     clearance on both sides is wider than a step, so no object is skipped over; the
     start is left out so that a path may lead away from an object being pushed.
     """
-    for a, b in zip(points, points[1:]):
+    for a, b in zip(points, points[1:], strict=False):
         n = max(1, int(np.ceil(np.max(np.abs(b - a)) / STEP - 0.1)))
         if any(_touches(a + (b - a) * k / n, obj, clearance) for k in range(1, n + 1)):
             return True
@@ -64,31 +66,34 @@ def _path_hits(points: list[np.ndarray], obj: np.ndarray, clearance: float) -> b
 
 @dataclass(frozen=True)
 class PushPose:
-    """Where the tcp must stand to push the object along `axis` in direction `sign`, and the push itself."""
+    """Where the tcp must stand (xy) to push the object along `axis` in direction `sign`."""
 
     axis: int
     sign: float
-    contact: np.ndarray  # tcp xy touching the object
-    ready: np.ndarray  # tcp xy a little behind contact, clear of the object
+    contact: np.ndarray  # touching the object
+    ready: np.ndarray  # a little behind contact, clear of the object, where the fingers are lowered
 
 
 @dataclass
 class SlidingPushExpert:
-    """Push a resting object to a goal on the table: first along x, then along +y, re-aiming every move.
+    """Push a resting object to a goal on the table: first along x, then along y, re-aiming every move.
 
-    Subclasses say where the object and the goal are. `start_tol` and `done_tol` give the
-    per-axis hysteresis: an axis is pushed once its error exceeds `start_tol` and until it
-    is under `done_tol`, so a little drift on the other axis does not restart a push.
+    Subclasses say where the object and the goal are. An axis is pushed once its error
+    exceeds `start_tol` and until it is under `done_tol`, so that a little drift on the
+    other axis does not restart a push. `y_face` picks the finger side that pushes along
+    +y; its mirror image pushes back along -y after an overshoot.
     """
 
     version: str = "1"
     object_radius: float = 0.02
+    y_face: float = PLUS_FINGER_OUTER
     push_dz: float = -0.008  # tcp height while pushing, from the object's centre (fingertips ~1 cm above the table)
     clear_dz: float = 0.04  # tcp height, from the object's centre, at which the fingers pass over it
     clearance: float = 0.024  # object half-width plus a margin, for path checks
     aim_tol: float = 0.006
     start_tol: float = 0.02
     done_tol: float = 0.008
+    _axis: int | None = field(default=None, init=False, repr=False)  # the axis being pushed, kept for hysteresis
 
     def object_pos(self, env: DiscreteEnv) -> np.ndarray:
         raise NotImplementedError
@@ -97,9 +102,8 @@ class SlidingPushExpert:
         raise NotImplementedError
 
     def reset(self, env: DiscreteEnv) -> None:
-        self._axis: int | None = None
+        self._axis = None
 
-    # -- decisions --------------------------------------------------------------
     def act(self, env: DiscreteEnv, frame: np.ndarray) -> int:
         obj, goal, tcp = self.object_pos(env), self.goal_xy(env), env.tcp
         pose = self._pose(obj[:2], goal)
@@ -110,6 +114,7 @@ class SlidingPushExpert:
             return self._push(tcp, pose)
         return self._travel(tcp, obj, push_z, pose)
 
+    # -- where to push from ----------------------------------------------------
     def _pose(self, obj: np.ndarray, goal: np.ndarray) -> PushPose | None:
         err = goal - obj
         if self._axis is not None and abs(err[self._axis]) < self.done_tol:
@@ -121,19 +126,19 @@ class SlidingPushExpert:
             self._axis = pending[0]
         axis = self._axis
         sign = float(np.sign(err[axis]))
-        finger_to_centre = self.object_radius + (FINGER_HALF_X if axis == 0 else FINGER_HALF_Y)
         contact = obj.copy()
         if axis == 0:  # the +y finger's edge, centred on the object in y
-            contact[0] -= sign * finger_to_centre
-            contact[1] -= FINGER_OFFSET_Y
-        else:  # the +y finger's outer face, centred on the object in x
-            contact[1] -= sign * (finger_to_centre + FINGER_OFFSET_Y)
+            contact[0] -= sign * (self.object_radius + FINGER_HALF_X)
+            contact[1] -= (FINGER_INNER_Y + FINGER_OUTER_Y) / 2
+        else:  # a y-facing finger side (`y_face`, mirrored for -y), centred on the object in x
+            contact[1] -= sign * (self.object_radius + self.y_face)
         ready = contact.copy()
         ready[axis] -= sign * (STEP + 0.005)
         return PushPose(axis, sign, contact, ready)
 
+    # -- pushing ---------------------------------------------------------------
     def _in_contact_zone(self, tcp: np.ndarray, push_z: float, pose: PushPose) -> bool:
-        """Low, roughly aligned and behind the object along the push axis."""
+        """Low, roughly aligned, and not past the contact point along the push axis."""
         other = 1 - pose.axis
         behind = pose.sign * (pose.contact[pose.axis] - tcp[pose.axis]) >= -0.015
         aligned = abs(tcp[other] - pose.contact[other]) <= 0.016
@@ -146,13 +151,13 @@ class SlidingPushExpert:
             return _move(other, off)
         return _move(pose.axis, pose.sign)
 
+    # -- getting there -----------------------------------------------------------
     def _travel(self, tcp: np.ndarray, obj: np.ndarray, push_z: float, pose: PushPose) -> int:
-        target = pose.ready
-        here = tcp[:2]
+        here, target = tcp[:2], pose.ready
         err = target - here
         if np.all(np.abs(err) <= self.aim_tol):
             return _move(2, push_z - tcp[2])
-        if tcp[2] >= obj[2] + self.clear_dz - self.aim_tol:
+        if tcp[2] >= obj[2] + self.clear_dz - self.aim_tol:  # above the object: any flat path is free
             return _move(0, err[0]) if abs(err[0]) > self.aim_tol else _move(1, err[1])
         for path in self._flat_paths(here, target):
             if not _path_hits(path, obj[:2], self.clearance):
@@ -176,13 +181,20 @@ class SlidingPushExpert:
                     corner = start.copy()
                     corner[1 - axis] = target[1 - axis]
                     paths.append([here, start, corner, target])
-        return [[p for i, p in enumerate(path) if i == 0 or np.any(np.abs(p - path[i - 1]) > self.aim_tol)] for path in paths]
+        return [self._drop_repeats(p) for p in paths]
+
+    def _drop_repeats(self, path: list[np.ndarray]) -> list[np.ndarray]:
+        kept = [path[0]]
+        for p in path[1:]:
+            if np.any(np.abs(p - kept[-1]) > self.aim_tol):
+                kept.append(p)
+        return kept
 
 
 @EXPERTS.register("push-v3")
 @dataclass
 class PushExpert(SlidingPushExpert):
-    """The puck (a 2 cm-radius disc) to the goal within 5 cm; the goal lies 10-30 cm further along +y."""
+    """The puck (a 2 cm-radius disc) to within 5 cm of the goal, which lies 10-30 cm further along +y."""
 
     version: str = "1"
 

@@ -23,7 +23,7 @@ BEHIND = np.array([-0.045, -0.05, 0.0])
 # pushing height of the tool-centre point (the cube stands 4 cm tall on the table; within the 1 cm tolerance)
 PUSH_Z = 0.015
 # the finger follows the cube's sideways drift this closely (a pusher on the centre line is unstable)
-TRACK_TOL = 0.004
+TRACK_TOL = 0.006
 # push this far past the goal so the push never stops short of the success radius
 OVERSHOOT = 0.03
 

@@ -1,0 +1,56 @@
+# crilx: `make run` sets up and runs the main job, `make test` sets up and runs the tests.
+PY      ?= python3
+VENV    ?= .venv
+BIN     := $(VENV)/bin
+STAMP   := $(VENV)/.installed
+SWEEP   ?= quick
+METHODS ?= finetune,rehearsal,dgr,tdgr,cril,joint
+SEEDS   ?= 0,1,2
+
+.PHONY: help setup system-deps run test test-all smoke sweep paper-tables bench lint format clean
+
+help:  ## list the targets
+	@grep -E '^[a-z-]+:.*##' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-14s %s\n", $$1, $$2}'
+
+system-deps:  ## headless rendering: OSMesa (Debian libosmesa6) unless it is already there
+	@if ldconfig -p 2>/dev/null | grep -q libOSMesa; then :; \
+	elif [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+		echo "installing libosmesa6 for headless rendering"; \
+		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libosmesa6 >/dev/null; \
+	else echo "headless rendering needs OSMesa: run  sudo apt-get install -y libosmesa6"; exit 1; fi
+
+$(STAMP): pyproject.toml
+	$(PY) -m venv $(VENV)
+	$(BIN)/pip install -q --upgrade pip
+	$(BIN)/pip install -q -e '.[dev]'
+	@touch $(STAMP)
+
+setup: system-deps $(STAMP)  ## create .venv and install crilx (editable) with its test tools
+
+run: setup  ## the main job: CRIL on the default (quick) preset
+	$(BIN)/crilx +method=cril
+
+test: setup  ## the test suite (CPU, a few minutes)
+	$(BIN)/pytest
+
+smoke: setup  ## every method on the smoke preset, two seeds, in parallel
+	$(BIN)/crilx +method=$(METHODS) preset=smoke seed=0,1 hydra/launcher=joblib -m
+
+sweep: setup  ## the quick reproduction: six methods x three seeds, two runs at a time
+	$(BIN)/crilx +method=$(METHODS) preset=$(SWEEP) seed=$(SEEDS) threads=1 progress=false \
+		hydra/launcher=joblib hydra.launcher.n_jobs=2 -m
+
+paper-tables: setup  ## report multirun/$(SWEEP) into experiments/$(SWEEP)/
+	$(BIN)/crilx-report multirun/$(SWEEP) --out experiments/$(SWEEP)
+
+bench: setup  ## throughput figures on this machine -> bench.json
+	$(BIN)/python -m crilx.bench
+
+lint: setup  ## ruff
+	$(BIN)/ruff check src tests
+
+format: setup
+	$(BIN)/ruff format src tests
+
+clean:
+	rm -rf $(VENV) .pytest_cache .ruff_cache

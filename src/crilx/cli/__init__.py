@@ -1,0 +1,1 @@
+"""Command-line entry points: `crilx` (train), `crilx-data` (demonstrations), `crilx-report`."""

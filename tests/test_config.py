@@ -1,0 +1,79 @@
+"""Every method composes with every preset; unknown names fail with a message listing what exists."""
+
+from __future__ import annotations
+
+import pytest
+from hydra.errors import HydraException, MissingConfigException
+
+from crilx.components import registries
+from crilx.config import ConfigError, compose_config, group_options, validate
+
+METHODS = group_options("method")
+PRESETS = group_options("preset")
+
+
+def test_the_paper_methods_and_presets_exist():
+    assert {"finetune", "rehearsal", "dgr", "tdgr", "cril", "joint"} <= set(METHODS)
+    assert {"smoke", "quick", "paper"} <= set(PRESETS)
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+@pytest.mark.parametrize("method", METHODS)
+def test_every_method_composes_and_validates_with_every_preset(method, preset, tmp_path):
+    cfg = compose_config([f"+method={method}", f"preset={preset}", f"out_root={tmp_path}"])
+    assert cfg.method.name == method
+    assert cfg.replay.name == method
+    validate(cfg)
+
+
+def test_quick_is_the_default_preset_and_cuts_the_sequence():
+    from crilx.config import tasks_of
+
+    cfg = compose_config(["+method=finetune"])
+    assert cfg.preset.name == "quick"
+    assert tasks_of(cfg) == ["reach-v3", "button-press-v3", "drawer-open-v3"]
+    assert len(tasks_of(compose_config(["+method=finetune", "preset=paper"]))) == 10
+
+
+def test_generative_methods_pick_their_components():
+    cril = compose_config(["+method=cril"])
+    assert (cril.generator.name, cril.predictor.name) == ("wgangp", "encdec")
+    assert compose_config(["+method=tdgr"]).generator.name == "mocogan"
+    assert compose_config(["+method=dgr"]).predictor is None
+    assert compose_config(["+method=cril", "generator=vae"]).generator.name == "vae"
+
+
+def test_presets_set_budgets_that_components_read():
+    smoke = compose_config(["+method=cril", "preset=smoke"])
+    paper = compose_config(["+method=cril", "preset=paper"])
+    assert smoke.generator.steps < paper.generator.steps
+    assert paper.train.batch_size == 1024
+
+
+def test_unknown_method_names_what_exists():
+    with pytest.raises(MissingConfigException) as e:
+        compose_config(["+method=nope"])
+    assert "cril" in str(e.value) and "rehearsal" in str(e.value)
+
+
+def test_unknown_component_name_lists_the_registry():
+    cfg = compose_config(["+method=finetune", "policy.name=resnet"])
+    with pytest.raises(ConfigError, match="unknown policy 'resnet'; known: cnn"):
+        validate(cfg)
+
+
+def test_unknown_group_option_is_a_hydra_error():
+    with pytest.raises(HydraException):
+        compose_config(["+method=cril", "generator=diffusion"])
+
+
+def test_every_config_file_names_a_registered_component_and_back():
+    regs = registries()
+    for group in ("policy", "replay", "generator", "predictor", "logger"):
+        names = set()
+        for option in group_options(group):
+            node = compose_config(["+method=finetune", f"{group}={option}"])[group]
+            assert node.name in regs[group], f"conf/{group}/{option}.yaml names unknown '{node.name}'"
+            assert node.name == option, f"conf/{group}/{option}.yaml should be named for its component"
+            names.add(node.name)
+        assert set(regs[group].names()) == names, f"{group}: registered without a config file"

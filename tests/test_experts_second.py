@@ -1,0 +1,66 @@
+"""Scripted experts for push, sweep-into, coffee-button, faucet-open and window-open."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from crilx.experts.base import known_tasks, make_expert, run_expert, step_cap
+from crilx.experts.tasks.push import FINGER_INNER_Y, FINGER_OUTER_Y, PushExpert, _path_hits
+from crilx.sim.actions import STOP
+from crilx.sim.env import DiscreteEnv
+
+TASKS = ["push-v3", "sweep-into-v3", "coffee-button-v3", "faucet-open-v3", "window-open-v3"]
+SEEDS = [0, 1, 2, 3, 4]
+PAPER_LENGTHS = (23, 124)
+
+
+@pytest.mark.parametrize("task", TASKS)
+def test_expert_solves_fixed_resets(task: str) -> None:
+    env = DiscreteEnv(task, render=False)
+    expert = make_expert(task)
+    try:
+        for seed in SEEDS:
+            ep = run_expert(env, expert, seed)
+            assert ep.success, f"{task} seed {seed}: no success in {ep.length} frames"
+            assert PAPER_LENGTHS[0] <= ep.length <= PAPER_LENGTHS[1], f"{task} seed {seed}: {ep.length} frames"
+            assert ep.length <= step_cap(task) + 1  # every move plus the appended stop frame
+            assert ep.actions[-1] == STOP and STOP not in ep.actions[:-1]
+    finally:
+        env.close()
+
+
+def test_experts_registered_with_versions() -> None:
+    for task in TASKS:
+        assert task in known_tasks()
+        assert isinstance(make_expert(task).version, str) and make_expert(task).version
+
+
+def test_expert_is_deterministic_per_seed() -> None:
+    env = DiscreteEnv("coffee-button-v3", render=False)
+    expert = make_expert("coffee-button-v3")
+    a, b = run_expert(env, expert, 7), run_expert(env, expert, 7)
+    np.testing.assert_array_equal(a.actions, b.actions)
+
+
+def test_path_check_sees_a_finger_sweeping_through_the_object() -> None:
+    obj = np.array([0.0, 0.7])
+    y_on_object = obj[1] - (FINGER_INNER_Y + FINGER_OUTER_Y) / 2  # the +y finger level with the object
+    through = [np.array([-0.1, y_on_object]), np.array([0.1, y_on_object])]
+    assert _path_hits(through, obj, clearance=0.024)
+    below = [np.array([-0.1, obj[1] - 0.12]), np.array([0.1, obj[1] - 0.12])]  # both fingers pass behind it
+    assert not _path_hits(below, obj, clearance=0.024)
+
+
+def test_push_pose_puts_the_finger_behind_the_puck() -> None:
+    expert = PushExpert()
+    expert._axis = None
+    obj, goal = np.array([0.05, 0.65]), np.array([-0.05, 0.85])
+    pose = expert._pose(obj, goal)
+    assert pose is not None and pose.axis == 0 and pose.sign == -1.0  # x first, towards -x
+    assert pose.contact[0] > obj[0] and pose.ready[0] > pose.contact[0]  # pushing from the +x side
+    expert._axis = None
+    pose = expert._pose(np.array([-0.05, 0.65]), goal)  # x done: along +y from behind
+    assert (
+        pose is not None and pose.axis == 1 and pose.contact[1] + FINGER_OUTER_Y <= 0.65 - expert.object_radius + 1e-9
+    )

@@ -1,0 +1,103 @@
+"""The next-frame predictor: interface, open-loop diagnostics, resumption, and that it learns a moving square."""
+
+import copy
+
+import numpy as np
+import pytest
+import torch
+
+from crilx.models import PREDICTORS
+from crilx.models.convert import to_tensor
+from crilx.trajectories import Trajectories
+
+torch.set_num_threads(1)
+CPU = torch.device("cpu")
+STEP = 32  # pixels the square moves per action: a 2x2 grid of places
+
+
+def _build(seed: int = 0, **extra):
+    return PREDICTORS.build("encdec", num_tasks=2, num_actions=7, device=CPU, seed=seed, base_channels=8, **extra)
+
+
+def _square(x: int, y: int) -> np.ndarray:
+    frame = np.zeros((64, 64, 3), np.uint8)
+    frame[y : y + STEP, x : x + STEP] = 255
+    return frame
+
+
+def _moving_square(episodes: int, length: int, seed: int) -> Trajectories:
+    """A white square on black; actions 1/2 move it +-x, 3/4 +-y by STEP pixels, the rest leave it still."""
+    rng = np.random.default_rng(seed)
+    moves = {1: (STEP, 0), 2: (-STEP, 0), 3: (0, STEP), 4: (0, -STEP)}
+    eps = []
+    for _ in range(episodes):
+        x, y = STEP * rng.integers(0, 2, 2)
+        frames, actions = [], []
+        for _ in range(length):
+            a = int(rng.integers(0, 7))
+            frames.append(_square(x, y))
+            actions.append(a)
+            dx, dy = moves.get(a, (0, 0))
+            x, y = int(np.clip(x + dx, 0, STEP)), int(np.clip(y + dy, 0, STEP))
+        eps.append((np.stack(frames), np.asarray(actions)))
+    return Trajectories.from_episodes(eps, [i % 2 for i in range(episodes)])
+
+
+def _transitions(trajs: Trajectories):
+    src, dst, actions = trajs.transitions()
+    return trajs.frames[src], actions, trajs.frames[dst], trajs.frame_task()[src]
+
+
+def test_registered():
+    assert "encdec" in PREDICTORS.names()
+
+
+def test_fit_step_and_open_loop_shapes():
+    pred = _build()
+    trajs = _moving_square(4, 8, seed=0)
+    summary = pred.fit(*_transitions(trajs), steps=3, batch_size=8)
+    assert np.isfinite(summary["mse"]) and summary["samples_per_s"] > 0
+    x = to_tensor(trajs.frames[:5], CPU)
+    out = pred.step(x, torch.arange(5) % 7, torch.zeros(5, dtype=torch.long))
+    assert out.shape == (5, 3, 64, 64) and out.dtype == torch.float32
+    assert out.min() >= -1 and out.max() <= 1
+    err = pred.open_loop_error(trajs, horizons=(1, 5, 20))
+    assert set(err) == {f"{k}@{h}" for k in ("mse", "psnr", "copy_mse", "episodes") for h in (1, 5, 20)}
+    assert err["episodes@1"] == 4 and err["episodes@5"] == 4 and err["episodes@20"] == 0
+    assert np.isnan(err["mse@20"]) and 0 <= err["mse@1"] <= 1 and np.isfinite(err["psnr@5"])
+    assert pred.memory_bytes() > 0
+
+
+def test_untrained_predictor_copies_its_input():
+    """The residual form starts as the identity: its open-loop error is the copy baseline's."""
+    err = _build().open_loop_error(_moving_square(3, 6, seed=1), horizons=(1, 3))
+    assert err["mse@1"] == pytest.approx(err["copy_mse@1"], rel=0.05)
+    assert err["mse@3"] == pytest.approx(err["copy_mse@3"], rel=0.05)
+
+
+def test_learns_the_moving_square():
+    train, held_out = _moving_square(24, 12, seed=2), _moving_square(6, 12, seed=3)
+    pred = _build(lr=2e-3)
+    pred.fit(*_transitions(train), steps=120, batch_size=16)
+    err = pred.open_loop_error(held_out, horizons=(1,))
+    assert err["mse@1"] < 0.65 * err["copy_mse@1"], err
+
+
+def test_state_dict_resumes_exactly():
+    data = _transitions(_moving_square(4, 8, seed=0))
+    straight = _build()
+    straight.fit(*data, steps=4, batch_size=8)
+    expected = straight.fit(*data, steps=4, batch_size=8)
+    first = _build()
+    first.fit(*data, steps=4, batch_size=8)
+    resumed = _build(seed=9)
+    resumed.load_state_dict(copy.deepcopy(first.state_dict()))
+    got = resumed.fit(*data, steps=4, batch_size=8)
+    assert got["mse"] == expected["mse"]
+    assert _build().fit(*data, steps=4, batch_size=8)["mse"] != _build(seed=1).fit(*data, steps=4, batch_size=8)["mse"]
+
+
+def test_rejects_mismatched_lengths():
+    src, actions, dst, tasks = _transitions(_moving_square(2, 5, seed=0))
+    with pytest.raises(ValueError):
+        _build().fit(src, actions[:-1], dst, tasks, steps=1, batch_size=4)

@@ -1,0 +1,31 @@
+import numpy as np
+import pytest
+
+from crilx.trajectories import Trajectories
+
+
+def _episodes():
+    a = (np.full((3, 64, 64, 3), 1, np.uint8), np.array([1, 2, 0]))
+    b = (np.full((2, 64, 64, 3), 2, np.uint8), np.array([3, 0]))
+    return a, b
+
+
+def test_join_select_and_transitions():
+    a, b = _episodes()
+    t = Trajectories.from_episodes([a, b], [0, 1])
+    assert t.episode_ends.tolist() == [3, 5] and t.lengths.tolist() == [3, 2]
+    assert t.frame_task().tolist() == [0, 0, 0, 1, 1]
+    src, dst, act = t.transitions()
+    assert src.tolist() == [0, 1, 3] and dst.tolist() == [1, 2, 4] and act.tolist() == [1, 2, 3]
+    only_b = t.select([1])
+    assert only_b.num_frames == 2 and only_b.task.tolist() == [1] and only_b.frames[0, 0, 0, 0] == 2
+    both = Trajectories.concat([only_b, t.of_task(0)])
+    assert both.episode_ends.tolist() == [2, 5] and both.task.tolist() == [1, 0]
+    assert both.first_frames()[:, 0, 0, 0].tolist() == [2, 1]
+
+
+def test_bad_shapes_are_refused():
+    with pytest.raises(ValueError, match="uint8"):
+        Trajectories(np.zeros((2, 32, 32, 3), np.uint8), np.zeros(2, np.int64), np.array([2]), np.array([0]))
+    with pytest.raises(ValueError, match="episode_ends"):
+        Trajectories(np.zeros((2, 64, 64, 3), np.uint8), np.zeros(2, np.int64), np.array([3]), np.array([0]))
