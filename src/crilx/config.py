@@ -7,7 +7,7 @@ work starts, and every problem is one line naming the field and what is allowed.
 
 from __future__ import annotations
 
-import os
+import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -59,6 +59,10 @@ class BudgetSchema:
     predictor_batch: int = 64
     video_steps: int = 1000
     video_batch: int = 8
+    video_clip: int = 16
+    gan_width: int = 64
+    predictor_width: int = 64
+    video_width: int = 64
 
 
 @dataclass
@@ -152,6 +156,13 @@ def validate(cfg: DictConfig) -> None:
         _positive(cfg, key, allow_zero=True)
     if cfg.data.heldout_episodes < 1:
         raise ConfigError("data.heldout_episodes=0 is invalid; allowed: >= 1 (held-out accuracy needs them)")
+    if cfg.data.heldout_episodes > cfg.data.train_episodes:
+        raise ConfigError(
+            f"data.heldout_episodes={cfg.data.heldout_episodes} is more than data.train_episodes="
+            f"{cfg.data.train_episodes}; allowed: 1 .. data.train_episodes"
+        )
+    if cfg.logger.get("mode") is not None and cfg.logger.mode not in ("offline", "online", "disabled"):
+        raise ConfigError(f"logger.mode={cfg.logger.mode} is invalid; allowed: offline, online, disabled")
     limit = cfg.task_sequence.get("limit")
     if limit is not None and limit < 1:
         raise ConfigError(f"task_sequence.limit={limit} is invalid; allowed: null or >= 1")
@@ -162,8 +173,11 @@ def validate(cfg: DictConfig) -> None:
 
 
 def _writable(path: str, key: str) -> None:
+    """Create the directory and write a probe file in it: permission bits alone miss read-only mounts."""
     p = Path(path).expanduser().absolute()
-    while not p.exists():
-        p = p.parent
-    if not p.is_dir() or not os.access(p, os.W_OK):
-        raise ConfigError(f"{key}={path} is not writable; allowed: a directory you can write to")
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=p, prefix=".crilx-probe-"):
+            pass
+    except OSError as e:
+        raise ConfigError(f"{key}={path} is not writable ({e.strerror}); allowed: a directory you can write to") from None

@@ -128,7 +128,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     evaluator = Evaluator(
         stream, tasks, device, episodes=cfg.eval.episodes, eval_seed=cfg.eval.seed,
         make_env=lambda t: source.make_env(cfg, t), make_expert=source.make_expert, step_cap=source.step_cap,
-        gifs=cfg.eval.gifs, progress=cfg.progress, log=logger.log,
+        gifs=cfg.eval.gifs, cache_dir=Path(cfg.data.root), progress=cfg.progress, log=logger.log,
     )
     if saved is not None and saved.get("expert_success"):
         evaluator.expert_success = saved["expert_success"]

@@ -61,8 +61,18 @@ def precheck(argv: list[str]) -> None:
 
 
 def _one_line(e: Exception) -> str:
-    lines = [ln.strip() for ln in str(e).splitlines() if ln.strip()]
-    return " ".join(lines[:3]) if lines else type(e).__name__
+    """Hydra's multi-line messages (a header, then one option per line) folded into one line."""
+    text = str(e).split("Config search path")[0]
+    lines = [ln.strip() for ln in text.splitlines() if ln.strip()]
+    if not lines:
+        return type(e).__name__
+    head, rest = lines[0], lines[1:]
+    if rest and rest[0].startswith("Available options"):
+        return f"{head}; {rest[0]} {', '.join(rest[1:])}"
+    cause = e.__cause__
+    if cause is not None and str(cause).strip():
+        lines.append(str(cause).strip().splitlines()[0])
+    return ": ".join(lines)
 
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")

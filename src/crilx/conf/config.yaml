@@ -45,6 +45,10 @@ budget:                 # generative-replay budgets; the preset sets them, compo
   predictor_batch: 64
   video_steps: 1000
   video_batch: 8
+  video_clip: 16        # frames per clip the video critic sees (>= 13)
+  gan_width: 64         # base channels of the image generators and critics (the paper's 64)
+  predictor_width: 64
+  video_width: 64
 
 eval:
   episodes: 10          # closed-loop rollouts per learned task after each task; 0 turns them off

@@ -10,7 +10,8 @@ import torch
 from tqdm.auto import tqdm
 
 from crilx.eval.accuracy import action_accuracy
-from crilx.eval.success import RolloutJob, eval_seeds, run_expert_job, run_policy, save_gif
+from crilx.eval.ceiling import expert_ceiling
+from crilx.eval.success import RolloutJob, eval_seeds, run_policy, save_gif
 from crilx.stream import TaskStream
 from crilx.trajectories import Trajectories
 
@@ -29,6 +30,7 @@ class Evaluator:
         make_expert: Callable[[str], Any | None] | None = None,
         step_cap: Callable[[str], int] | None = None,
         gifs: bool = True,
+        cache_dir: Path | None = None,
         progress: bool = False,
         log: Callable[[dict], None] | None = None,
     ) -> None:
@@ -41,6 +43,7 @@ class Evaluator:
         self.make_expert = make_expert
         self.step_cap = step_cap
         self.gifs = gifs
+        self.cache_dir = cache_dir
         self.progress = progress
         self.log = log or (lambda d: None)
         self._heldout: dict[int, Trajectories] = {}
@@ -87,7 +90,7 @@ class Evaluator:
             if self.expert_success[j] is None and self.make_expert is not None:
                 expert = self.make_expert(job.task)
                 if expert is not None:
-                    self.expert_success[j] = float(np.mean([e.success for e in run_expert_job(env, expert, job)]))
+                    self.expert_success[j] = expert_ceiling(env, expert, job, self.cache_dir)
             if self.gifs:
                 path = save_gif(run_dir / "rollouts" / f"stage{stage + 1}_{job.task}.gif", episodes[0].frames)
                 self.log({"event": "rollout_gif", "stage": stage, "task": job.task, "path": str(path)})

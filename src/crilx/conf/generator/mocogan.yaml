@@ -2,3 +2,6 @@
 name: mocogan
 steps: ${budget.video_steps}
 batch_size: ${budget.video_batch}
+gen_base: ${budget.video_width}
+critic_base: ${budget.video_width}
+clip_len: ${budget.video_clip}

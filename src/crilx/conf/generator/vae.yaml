@@ -3,6 +3,6 @@ name: vae
 steps: ${budget.generator_steps}
 batch_size: ${budget.generator_batch}
 z_dim: 64
-base_channels: 64
+base_channels: ${budget.gan_width}
 beta: 1.0
 lr: 1.0e-3

@@ -3,7 +3,7 @@ name: wgangp
 steps: ${budget.generator_steps}      # critic steps (n_critic of them per generator step)
 batch_size: ${budget.generator_batch}
 z_dim: 100
-base_channels: 64
+base_channels: ${budget.gan_width}
 lambda_gp: 10.0
 n_critic: 5
 lr: 2.0e-4

@@ -2,7 +2,7 @@
 name: encdec
 steps: ${budget.predictor_steps}
 batch_size: ${budget.predictor_batch}
-base_channels: 64
+base_channels: ${budget.predictor_width}
 code_dim: 64
 embed_dim: 64
 residual: true

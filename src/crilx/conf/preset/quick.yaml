@@ -18,5 +18,9 @@ budget:
   predictor_batch: 64
   video_steps: 1000
   video_batch: 8
+  video_clip: 16
+  gan_width: 32
+  predictor_width: 32
+  video_width: 16
 eval:
   episodes: 10

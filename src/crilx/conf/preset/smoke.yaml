@@ -18,5 +18,9 @@ budget:
   predictor_batch: 32
   video_steps: 20
   video_batch: 4
+  video_clip: 13
+  gan_width: 16
+  predictor_width: 16
+  video_width: 8
 eval:
-  episodes: 2
+  episodes: 1

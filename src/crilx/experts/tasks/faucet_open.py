@@ -10,7 +10,7 @@ from crilx.experts.base import EXPERTS
 from crilx.experts.waypoint import Waypoint, WaypointExpert
 from crilx.sim.env import DiscreteEnv
 
-LEFT_FINGER_Y = 0.05  # the +y finger plate's centre relative to the tool-centre point (gripper at effort 0)
+LEFT_FINGER_Y = 0.049  # the +y finger's centre (claw and pad span 4.4-5.4 cm) from the tcp, gripper at effort 0
 HANDLE_Z = 0.125  # the handle's axis height above the faucet base
 PUSH_RADIUS = 0.13  # where along the 17.5 cm handle the finger pushes
 STANDOFF = 0.045  # finger centre to handle axis before the push: handle radius, finger half-width, margin

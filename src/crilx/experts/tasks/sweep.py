@@ -3,9 +3,10 @@
 With the gripper effort fixed at 0 the cube cannot be held, so it is pushed with one
 open finger (the fingers sit 5 cm either side of the tool-centre point along y): the
 centre is put 5 cm to the cube's -y side, so that the +y finger lines up with the
-cube, lowered behind it and driven along +x. Only the lower part of the finger
-touches the 4 cm cube. Meta-World counts the sweep once the cube is within 5 cm of
-the goal.
+cube, lowered behind it and driven along +x. A thin finger on the centre line of
+a cube's face is an unstable pusher (the cube turns and slides off sideways), so
+during the push the finger follows the cube's y to within a few millimetres.
+Meta-World counts the sweep once the cube is within 5 cm of the goal.
 """
 
 from __future__ import annotations
@@ -20,9 +21,9 @@ from crilx.sim.env import DiscreteEnv
 
 # tool-centre point relative to the cube before the push: behind it in x, finger on its centre line
 BEHIND = np.array([-0.045, -0.05, 0.0])
-# pushing height of the tool-centre point (the cube stands 4 cm tall on the table; within the 1 cm tolerance)
+# pushing height of the tool-centre point (aimed low: the 1 cm tolerance stops it at ~2 cm, well below the 4 cm cube's top)
 PUSH_Z = 0.015
-# the finger follows the cube's sideways drift this closely (a pusher on the centre line is unstable)
+# how closely the finger follows the cube's sideways drift; above half a move (~5 mm) so it cannot oscillate
 TRACK_TOL = 0.006
 # push this far past the goal so the push never stops short of the success radius
 OVERSHOOT = 0.03
@@ -44,6 +45,7 @@ class SweepExpert(WaypointExpert):
         def pushing(e: DiscreteEnv) -> np.ndarray:
             live = np.asarray(e.unwrapped._get_pos_objects(), np.float64)
             return np.array([end_x, live[1] + BEHIND[1], PUSH_Z])
+
         return [
             Waypoint(lambda e: over, order="xy"),
             Waypoint(lambda e: low, order="z"),

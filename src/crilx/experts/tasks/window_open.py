@@ -10,7 +10,7 @@ from crilx.experts.base import EXPERTS
 from crilx.experts.waypoint import Waypoint, WaypointExpert
 from crilx.sim.env import DiscreteEnv
 
-LEFT_FINGER_Y = 0.05  # the +y finger plate's centre relative to the tool-centre point (gripper at effort 0)
+LEFT_FINGER_Y = 0.049  # the +y finger's centre (claw and pad span 4.4-5.4 cm) from the tcp, gripper at effort 0
 # the vertical handle bar relative to the window body at rest (window_horiz.xml)
 BAR_FROM_WINDOW = np.array([-0.014, -0.095, 0.0])
 STANDOFF = 0.033  # finger centre to bar axis before the push: bar radius, finger half-width, 1 cm margin
@@ -24,6 +24,9 @@ class WindowOpenExpert(WaypointExpert):
 
     The other finger and the palm stay on the robot's side of the bar, clear of the frame;
     the tcp sits 4 cm under the bar's middle so the finger plate covers the bar's length.
+    The approach aims within 6 mm (not the usual 1 cm): the finger is 1 cm thick and the
+    bar 1.6 cm, so a 1 cm miss lets the finger graze the bar and slip past it. The push
+    aims 2 cm beyond the sash's full travel so that it only ends at the stop.
     """
 
     version: str = "1"
@@ -31,5 +34,5 @@ class WindowOpenExpert(WaypointExpert):
     def plan(self, env: DiscreteEnv) -> list[Waypoint]:
         bar = np.asarray(env.unwrapped.obj_init_pos, np.float64) + BAR_FROM_WINDOW
         start = np.array([bar[0] - STANDOFF, bar[1] - LEFT_FINGER_Y, bar[2] - 0.04])
-        end = start + np.array([TRAVEL + 0.01, 0.0, 0.0])
-        return [Waypoint(lambda e: start, order="xyz"), Waypoint(lambda e: end, order="x")]
+        end = start + np.array([TRAVEL + 0.02, 0.0, 0.0])
+        return [Waypoint(lambda e: start, order="xyz", tol=0.006), Waypoint(lambda e: end, order="x")]

@@ -1,0 +1,73 @@
+"""Bad input: one line naming the field and what is allowed, a non-zero exit, and no results left behind."""
+
+from __future__ import annotations
+
+import sys
+
+import pytest
+
+from crilx.cli import train as train_cli
+
+BAD = [
+    # (command-line overrides, text the one-line error must contain)
+    ([], "no method chosen"),
+    (["+method=nope"], "Available options in 'method'"),
+    (["+method=cril", "+method=dgr"], "Multiple values for method"),
+    (["+method=cril", "task_sequence.tasks=[reach-v3,nope-v3]"], "unknown task 'nope-v3'; known:"),
+    (["+method=cril", "preset=huge"], "Available options in 'preset'"),
+    (["+method=cril", "data.train_episodes=0"], "data.train_episodes=0 is invalid"),
+    (["+method=cril", "data.train_episodes=-4"], "data.train_episodes=-4 is invalid"),
+    (["+method=cril", "data.train_episodes=3", "data.heldout_episodes=5"], "data.heldout_episodes=5 is more than"),
+    (["+method=cril", "data.heldout_episodes=0"], "data.heldout_episodes=0 is invalid"),
+    (["+method=cril", "seed=abc"], "could not be converted to Integer"),
+    (["+method=cril", "train.lr=-0.1"], "train.lr=-0.1 is invalid"),
+    (["+method=cril", "train.steps=0"], "train.steps=0 is invalid"),
+    (["+method=cril", "train.batch_size=-1"], "train.batch_size=-1 is invalid"),
+    (["+method=cril", "device=tpu"], "device=tpu is invalid; allowed: auto, cpu, cuda"),
+    (["+method=cril", "out_root=/proc/crilx-out"], "out_root=/proc/crilx-out is not writable"),
+    (["+method=cril", "generator=diffusion"], "Available options in 'generator'"),
+    (["+method=cril", "logger=tensorboard"], "Available options in 'logger'"),
+    (["+method=cril", "logger.mode=sometimes"], "logger.mode=sometimes is invalid"),
+    (["+method=cril", "eval.episodes=-2"], "eval.episodes=-2 is invalid"),
+    (["+method=cril", "task_sequence.limit=0"], "task_sequence.limit=0 is invalid"),
+    (["+method=cril", "budget.generator_steps=-5"], "budget.generator_steps=-5 is invalid"),
+    (["+method=cril", "policy.name=resnet"], "unknown policy 'resnet'"),
+    (["+method=cril", "not_a_key=1"], "Could not override 'not_a_key'"),
+    (["+method=finetune,nope", "-m"], "Available options in 'method'"),
+    (["+method=cril", "seed=0,x", "-m"], "could not be converted to Integer"),
+]
+
+
+@pytest.mark.parametrize("argv,expected", BAD, ids=[" ".join(a) or "no-method" for a, _ in BAD])
+def test_bad_config_fails_in_one_line_before_any_work(argv, expected, tmp_path, monkeypatch, capsys):
+    out_root = tmp_path / "out"
+    if not any(a.startswith("out_root=") for a in argv):
+        argv = [*argv, f"out_root={out_root}"] if argv else argv
+    monkeypatch.setattr(sys, "argv", ["crilx", *argv])
+    with pytest.raises(SystemExit) as e:
+        train_cli.main()
+    assert e.value.code == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1, err
+    assert err.startswith("crilx: error: ") and expected in err, err
+    assert not list(tmp_path.rglob("results.json"))
+
+
+def test_a_cuda_request_without_cuda_is_refused(tmp_path, monkeypatch, capsys):
+    import torch
+
+    if torch.cuda.is_available():
+        pytest.skip("this machine has CUDA")
+    monkeypatch.setattr(sys, "argv", ["crilx", "+method=cril", "device=cuda", f"out_root={tmp_path}"])
+    with pytest.raises(SystemExit):
+        train_cli.main()
+    assert "no CUDA device is available" in capsys.readouterr().err
+
+
+def test_import_of_a_missing_path_is_one_line(tmp_path, capsys):
+    from crilx.cli.data import main as data_main
+
+    code = data_main(["import", str(tmp_path / "nowhere"), "--task", "mine", "--root", str(tmp_path / "store")])
+    err = capsys.readouterr().err.strip()
+    assert code != 0 and len(err.splitlines()) == 1 and "nowhere" in err
+    assert not (tmp_path / "store").exists() or not any((tmp_path / "store").rglob("manifest.json"))

@@ -1,0 +1,46 @@
+"""The console scripts as a user runs them."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+CRILX = [sys.executable, "-m", "crilx.cli.train"]
+
+
+def _run(args, cwd, **env):
+    return subprocess.run(CRILX + args, cwd=cwd, capture_output=True, text=True, timeout=300,
+                          env={**os.environ, "WANDB_MODE": "offline", **env})
+
+
+def test_no_method_exits_2_listing_the_methods(tmp_path):
+    r = _run([], tmp_path)
+    assert r.returncode == 2
+    line = r.stderr.strip()
+    assert len(line.splitlines()) == 1 and "+method=" in line and "cril" in line and "rehearsal" in line
+    assert "e.g. crilx +method=cril" in line
+
+
+def test_unknown_method_exits_non_zero(tmp_path):
+    r = _run(["+method=dgr2"], tmp_path)
+    assert r.returncode != 0 and "dgr2" in r.stderr and "Available options" in r.stderr
+
+
+@pytest.mark.slow
+def test_a_sweep_writes_one_results_file_per_run(tmp_path):
+    from conftest import TINY
+
+    args = ["+method=finetune,rehearsal", *TINY, "seed=0,1", f"out_root={tmp_path / 'multirun'}",
+            f"data.root={tmp_path / 'data'}", "-m"]
+    r = _run(args, tmp_path)
+    assert r.returncode == 0, r.stderr[-2000:]
+    files = sorted(p.relative_to(tmp_path) for p in (tmp_path / "multirun").rglob("results.json"))
+    assert [str(p) for p in files] == [
+        "multirun/smoke/finetune/seed=0/results.json", "multirun/smoke/finetune/seed=1/results.json",
+        "multirun/smoke/rehearsal/seed=0/results.json", "multirun/smoke/rehearsal/seed=1/results.json"]
+    for p in files:
+        assert json.loads((tmp_path / p).read_text())["status"] == "complete"
