@@ -44,7 +44,7 @@ paper-tables: setup  ## report multirun/$(SWEEP) into experiments/$(SWEEP)/
 	$(BIN)/crilx-report multirun/$(SWEEP) --out experiments/$(SWEEP)
 
 bench: setup  ## throughput figures on this machine -> bench.json
-	$(BIN)/python -m crilx.bench
+	$(BIN)/python -m crilx.bench --sweep multirun/$(SWEEP)
 
 lint: setup  ## ruff
 	$(BIN)/ruff check src tests

@@ -7,6 +7,7 @@ import json
 import logging
 import platform
 import random
+import resource
 import sys
 import time
 from dataclasses import asdict
@@ -151,6 +152,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
             "memory": {"replay_bytes": strategy.memory_bytes(),
                        "policy_bytes": sum(p.numel() * p.element_size() for p in policy.parameters())},
             "data_access": stream.ledger_dicts(), "device": str(device),
+            "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
             "config_digest": digest, "config": OmegaConf.to_container(cfg, resolve=True), "versions": versions(),
             "command": " ".join(sys.argv),
         }

@@ -1,0 +1,1 @@
+"""`make bench`: throughput of every hot path, each beside the limit it should approach, measured in one run."""

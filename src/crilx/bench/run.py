@@ -1,0 +1,266 @@
+"""Benchmarks: each figure is measured here, now, on this machine; ratios compare two figures of the same run.
+
+Pipeline figures (training through the real data path) are set beside the model's
+own forward+backward on tensors already in memory, so a ratio under 0.9 means the
+data path, not the model, limits training. Run with `python -m crilx.bench`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import resource
+import tempfile
+import time
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+import torch
+
+from crilx.io import atomic_write_json
+
+
+def _rate(n: float, fn: Callable[[], Any]) -> float:
+    t = time.perf_counter()
+    fn()
+    return n / (time.perf_counter() - t)
+
+
+def _fake(n: int, tasks: int = 2, seed: int = 0):
+    from crilx.trajectories import Trajectories
+
+    rng = np.random.default_rng(seed)
+    frames = rng.integers(0, 255, (n, 64, 64, 3), dtype=np.uint8)
+    per = n // (tasks * 5)
+    ends = np.arange(per, n + 1, per)[: tasks * 5]
+    ends[-1] = n
+    return Trajectories(frames, rng.integers(0, 7, n), ends.astype(np.int64), np.repeat(np.arange(tasks), 5))
+
+
+def bench_collection(frames: int) -> dict[str, Any]:
+    """Frames/s of `collect` (expert + physics + rendering + store) vs rendering alone."""
+    from crilx.data.collect import collect
+    from crilx.data.store import DemoSpec, DemoStore
+    from crilx.experts import make_expert
+    from crilx.sim.env import DiscreteEnv, EnvSettings
+
+    env = DiscreteEnv("reach-v3")
+    env.reset(0)
+    render_fps = _rate(frames, lambda: [env.render() for _ in range(frames)])
+    env.close()
+    with tempfile.TemporaryDirectory() as tmp:
+        spec = DemoSpec("reach-v3", max(1, frames // 38), 123, EnvSettings(), make_expert("reach-v3").version)
+        t = time.perf_counter()
+        out = collect([spec], DemoStore(tmp), workers=1, progress=False)
+        n = out["reach-v3"].num_frames
+        collect_fps = n / (time.perf_counter() - t)
+    return {"render_fps": render_fps, "collect_fps": collect_fps, "ratio": collect_fps / render_fps,
+            "note": "collect also steps the physics (21 env steps per frame) and builds the env once"}
+
+
+def bench_policy(steps: int, batch: int, device: torch.device) -> dict[str, Any]:
+    from crilx.models.augment import AugmentConfig
+    from crilx.models.policy import CNNPolicy
+    from crilx.train.policy_trainer import PolicyTrainer
+
+    data = _fake(4000)
+    trainer = PolicyTrainer(CNNPolicy(), 1e-3, AugmentConfig(), device, seed=0)
+    trainer.fit(data, 3, batch)
+    pipeline = _rate(steps * batch, lambda: trainer.fit(data, steps, batch))
+    policy, opt = trainer.policy, trainer.optimizer
+    x = torch.rand(batch, 3, 64, 64, device=device) * 2 - 1
+    y = torch.randint(0, 7, (batch,), device=device)
+
+    def model_only() -> None:
+        for _ in range(steps):
+            opt.zero_grad(set_to_none=True)
+            torch.nn.functional.cross_entropy(policy(x), y).backward()
+            opt.step()
+        _sync(device)
+
+    model = _rate(steps * batch, model_only)
+    return {"pipeline_samples_s": pipeline, "model_samples_s": model, "ratio": pipeline / model, "batch": batch}
+
+
+def bench_predictor(steps: int, batch: int, device: torch.device, width: int) -> dict[str, Any]:
+    from crilx.models.registry import PREDICTORS
+
+    data = _fake(2000)
+    src, dst, act = data.transitions()
+    tasks = data.frame_task()[src]
+    pred = PREDICTORS.build("encdec", num_tasks=2, num_actions=7, device=device, seed=0, base_channels=width)
+    pred.fit(data.frames[src], act, data.frames[dst], tasks, 2, batch)
+    pipeline = _rate(steps * batch, lambda: pred.fit(data.frames[src], act, data.frames[dst], tasks, steps, batch))
+    x = torch.rand(batch, 3, 64, 64, device=device) * 2 - 1
+    a = torch.randint(0, 7, (batch,), device=device)
+    t = torch.randint(0, 2, (batch,), device=device)
+
+    def model_only() -> None:
+        for _ in range(steps):
+            pred.opt.zero_grad(set_to_none=True)
+            torch.nn.functional.mse_loss(pred.net(x, a, t), x).backward()
+            pred.opt.step()
+        _sync(device)
+
+    model = _rate(steps * batch, model_only)
+    return {"pipeline_samples_s": pipeline, "model_samples_s": model, "ratio": pipeline / model, "batch": batch,
+            "width": width}
+
+
+def bench_wgangp(steps: int, batch: int, device: torch.device, width: int) -> dict[str, Any]:
+    """Critic samples/s of `fit` vs the same critic/generator schedule on tensors already in memory."""
+    from crilx.models.registry import GENERATORS
+
+    data = _fake(2000)
+    gan = GENERATORS.build("wgangp", num_tasks=2, device=device, seed=0, base_channels=width)
+    gan.fit(data.frames, data.frame_task(), 2, batch)
+    pipeline = _rate(steps * batch, lambda: gan.fit(data.frames, data.frame_task(), steps, batch))
+    real = torch.rand(batch, 3, 64, 64, device=device) * 2 - 1
+    task = torch.randint(0, 2, (batch,), device=device)
+
+    def model_only() -> None:
+        for i in range(steps):
+            gan._critic_step(real, task, i)
+            if (i + 1) % gan.n_critic == 0:
+                gan._generator_step(task, i)
+        _sync(device)
+
+    model = _rate(steps * batch, model_only)
+    return {"pipeline_samples_s": pipeline, "model_samples_s": model, "ratio": pipeline / model, "batch": batch,
+            "width": width}
+
+
+def bench_cril_generation(n: int, cap: int, device: torch.device, width: int) -> dict[str, Any]:
+    """Generated frames/s of CRIL's replay: generator first frames, then policy + predictor, batched."""
+    from crilx.models.policy import CNNPolicy
+    from crilx.models.registry import GENERATORS, PREDICTORS
+    from crilx.replay.cril import imagine
+
+    gan = GENERATORS.build("wgangp", num_tasks=2, device=device, seed=0, base_channels=width)
+    pred = PREDICTORS.build("encdec", num_tasks=2, num_actions=7, device=device, seed=0, base_channels=width)
+    policy = CNNPolicy().to(device)
+    with torch.no_grad():
+        policy.head[-1].bias.fill_(0.0)
+        policy.head[-1].bias[1] = 10.0  # never stop: every trajectory runs to the cap
+    t = time.perf_counter()
+    episodes = imagine(gan.sample(n, 0), 0, policy, pred, cap, device)
+    frames = sum(len(a) for _, a in episodes)
+    return {"frames_s": frames / (time.perf_counter() - t), "trajectories": n, "cap": cap, "width": width}
+
+
+def bench_rollouts(episodes: int, device: torch.device) -> dict[str, Any]:
+    from crilx.eval.success import RolloutJob, eval_seeds, run_policy
+    from crilx.models.policy import CNNPolicy
+    from crilx.sim.env import DiscreteEnv
+
+    env = DiscreteEnv("reach-v3")
+    job = RolloutJob("reach-v3", eval_seeds(1000, "reach-v3", episodes), 80)
+    policy = CNNPolicy().to(device)
+    t = time.perf_counter()
+    eps = run_policy(env, policy, device, job)
+    seconds = time.perf_counter() - t
+    moves = sum(e.length for e in eps)
+    env.close()
+    return {"episodes_s": episodes / seconds, "moves_s": moves / seconds, "mean_moves": moves / episodes,
+            "note": "an untrained policy; episodes run to the cap unless it stops, so this is the slow case"}
+
+
+def paper_data_bytes(episodes: int) -> dict[str, Any]:
+    """uint8 size of 10 tasks x 100 demonstrations, from expert episode lengths measured now (physics only)."""
+    from crilx.data.collect import expert_report
+    from crilx.experts import known_tasks
+
+    rows = expert_report(known_tasks(), episodes, seed=0, workers=1)
+    frames = sum(100 * row["mean_len"] for row in rows)
+    return {"frames": frames, "bytes": frames * 64 * 64 * 3, "gib": frames * 64 * 64 * 3 / 2**30,
+            "mean_len": {row["task"]: row["mean_len"] for row in rows}}
+
+
+def sweep_figures(sweep: Path) -> list[dict[str, Any]]:
+    """Wall time and peak memory of the runs of a finished sweep (one row per method, mean over seeds)."""
+    rows: dict[str, list[dict]] = {}
+    for p in sorted(sweep.rglob("results.json")):
+        r = json.loads(p.read_text())
+        if r.get("status") == "complete":
+            rows.setdefault(r["method"], []).append(r)
+    out = []
+    for method, runs in rows.items():
+        out.append({"method": method, "runs": len(runs),
+                    "wall_s": float(np.mean([r["timings"]["total"] for r in runs])),
+                    "peak_rss_gib": float(np.max([r.get("peak_rss_bytes", 0) for r in runs])) / 2**30})
+    return out
+
+
+def _sync(device: torch.device) -> None:
+    if device.type == "cuda":
+        torch.cuda.synchronize()
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m crilx.bench", description=__doc__)
+    ap.add_argument("--out", default="bench.json")
+    ap.add_argument("--device", default="auto")
+    ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--sweep", default="multirun/quick", help="a finished sweep to read wall times and memory from")
+    ap.add_argument("--scale", type=float, default=1.0, help="multiply the amount of work (0.2 for a quick look)")
+    args = ap.parse_args(argv)
+    if args.threads:
+        torch.set_num_threads(args.threads)
+    device = torch.device("cuda" if args.device == "auto" and torch.cuda.is_available() else
+                          ("cpu" if args.device == "auto" else args.device))
+    s = args.scale
+    big = device.type == "cuda"
+    k = lambda n: max(2, int(n * s))  # noqa: E731
+    results: dict[str, Any] = {
+        "machine": {"device": str(device), "gpu": torch.cuda.get_device_name() if big else None,
+                    "cpu": platform.processor() or platform.machine(), "threads": torch.get_num_threads(),
+                    "torch": torch.__version__},
+    }
+    steps = [
+        ("collection", lambda: bench_collection(k(120))),
+        ("policy", lambda: bench_policy(k(60 if big else 15), 1024 if big else 64, device)),
+        ("predictor", lambda: bench_predictor(k(60 if big else 10), 256 if big else 64, device, 64)),
+        ("wgangp_critic", lambda: bench_wgangp(k(60 if big else 10), 64 if big else 32, device, 64)),
+        ("cril_generation", lambda: bench_cril_generation(k(200 if big else 20), 40, device, 64)),
+        ("rollouts", lambda: bench_rollouts(k(4), device)),
+        ("paper_data", lambda: paper_data_bytes(k(3))),
+    ]
+    for name, fn in steps:
+        print(f"measuring {name} ...", flush=True)
+        results[name] = fn()
+    sweep = Path(args.sweep)
+    results["quick_runs"] = sweep_figures(sweep) if sweep.is_dir() else []
+    results["peak_rss_bytes"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    if big:
+        results["peak_gpu_bytes"] = torch.cuda.max_memory_allocated()
+    atomic_write_json(args.out, results)
+    print(format_table(results))
+    print(f"wrote {args.out}")
+    return 0
+
+
+def format_table(r: dict[str, Any]) -> str:
+    m = r["machine"]
+    lines = [f"device: {m['device']}{' (' + m['gpu'] + ')' if m['gpu'] else ''}, torch threads {m['threads']}", ""]
+    lines.append(f"{'figure':<34}{'measured':>14}{'limit':>14}{'ratio':>8}  target")
+    c = r["collection"]
+    lines.append(f"{'collect frames/s vs render-only':<34}{c['collect_fps']:>14.1f}{c['render_fps']:>14.1f}"
+                 f"{c['ratio']:>8.2f}  >= 0.9")
+    for key, label in (("policy", "policy train samples/s"), ("predictor", "predictor train samples/s"),
+                       ("wgangp_critic", "WGAN-GP critic samples/s")):
+        v = r[key]
+        lines.append(f"{label + ' (b' + str(v['batch']) + ')':<34}{v['pipeline_samples_s']:>14.1f}"
+                     f"{v['model_samples_s']:>14.1f}{v['ratio']:>8.2f}  >= 0.9")
+    lines.append(f"{'CRIL replay frames/s':<34}{r['cril_generation']['frames_s']:>14.1f}")
+    lines.append(f"{'closed-loop episodes/s (reach)':<34}{r['rollouts']['episodes_s']:>14.3f}"
+                 f"   ({r['rollouts']['moves_s']:.1f} moves/s; rendering limits it)")
+    pd = r["paper_data"]
+    lines.append(f"{'paper data in memory (GiB)':<34}{pd['gib']:>14.2f}{'1.00':>14}{'':>8}  < 1 GiB")
+    for q in r["quick_runs"]:
+        lines.append(f"quick {q['method']:<10} wall {q['wall_s'] / 60:6.1f} min  peak RSS {q['peak_rss_gib']:.2f} GiB"
+                     f"  ({q['runs']} runs)")
+    if not r["quick_runs"]:
+        lines.append("quick runs: none found (run `make sweep` first, then `make bench`)")
+    return "\n".join(lines)
