@@ -19,6 +19,7 @@ TINY = [
     "progress=false",
     "threads=1",
     "eval.episodes=1",
+    "eval.workers=1",
     "train.steps=12",
     "train.curve_every=6",
     "budget.generator_steps=3",

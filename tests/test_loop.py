@@ -85,3 +85,9 @@ def test_same_seed_same_metrics_other_seed_other_metrics(tmp_path):
     c = run_tiny(tmp_path / "c", "finetune", "seed=1")
     assert a["accuracy"] == b["accuracy"] and a["curve"] == b["curve"]
     assert np.asarray(a["curve"][-1]["loss"]) != np.asarray(c["curve"][-1]["loss"])
+
+
+def test_rollouts_in_worker_processes_match_rollouts_in_process(tmp_path):
+    here = run_tiny(tmp_path / "a", "finetune", "eval.episodes=3", "eval.workers=1")
+    pool = run_tiny(tmp_path / "b", "finetune", "eval.episodes=3", "eval.workers=2")
+    assert here["success"] == pool["success"] and here["accuracy"] == pool["accuracy"]

@@ -93,7 +93,8 @@ class _Clock:
 
 def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[RunState], None]) -> RunState:
     n = len(parts.task_names)
-    for stage in plan_stages(n, parts.strategy.offline)[state.stages_done :]:
+    stages = plan_stages(n, parts.strategy.offline)
+    for stage in stages[state.stages_done :]:
         stage_t: dict[str, float] = {}
         clock = _Clock(stage_t)
         parts.stream.begin_stage(stage.index, stage.tasks)
@@ -109,6 +110,7 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
             seed=parts.seed * 1000 + stage.index,
             diag_dir=parts.run_dir / "replay" / f"task{stage.index + 1}",
             new_episodes=real.num_episodes // len(stage.tasks),
+            last=stage.index == len(stages) - 1,
             progress=parts.progress,
             log=lambda rec, s=stage.index: parts.logger.log({"stage": s, **rec}),
             heldout=lambda j: parts.stream.heldout(j, phase="diagnostics"),

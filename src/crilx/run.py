@@ -23,6 +23,7 @@ from crilx.config import tasks_of, validate
 from crilx.continual import Budget, LoopParts, RunState, run_continual
 from crilx.data.split import split_episodes
 from crilx.eval.evaluator import Evaluator
+from crilx.eval.success import WorkerSpec
 from crilx.io import atomic_write_json
 from crilx.loggers import build_logger
 from crilx.models.augment import AugmentConfig
@@ -129,7 +130,10 @@ def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     evaluator = Evaluator(
         stream, tasks, device, episodes=cfg.eval.episodes, eval_seed=cfg.eval.seed,
         make_env=lambda t: source.make_env(cfg, t), make_expert=source.make_expert, step_cap=source.step_cap,
-        gifs=cfg.eval.gifs, cache_dir=Path(cfg.data.root), progress=cfg.progress, log=logger.log,
+        gifs=cfg.eval.gifs, cache_dir=Path(cfg.data.root), workers=cfg.eval.workers,
+        worker_spec=WorkerSpec(cfg.policy.name, {"frame_size": cfg.data.env.frame_size, **pcfg},
+                               cfg.task_sequence.name, OmegaConf.to_container(cfg, resolve=True)),
+        progress=cfg.progress, log=logger.log,
     )
     if saved is not None and saved.get("expert_success"):
         evaluator.expert_success = saved["expert_success"]

@@ -11,7 +11,7 @@ from tqdm.auto import tqdm
 
 from crilx.eval.accuracy import action_accuracy
 from crilx.eval.ceiling import expert_ceiling
-from crilx.eval.success import RolloutJob, eval_seeds, run_policy, save_gif
+from crilx.eval.success import RolloutJob, RolloutPool, WorkerSpec, eval_seeds, run_policy, save_gif
 from crilx.stream import TaskStream
 from crilx.trajectories import Trajectories
 
@@ -31,6 +31,8 @@ class Evaluator:
         step_cap: Callable[[str], int] | None = None,
         gifs: bool = True,
         cache_dir: Path | None = None,
+        workers: int = 1,
+        worker_spec: WorkerSpec | None = None,
         progress: bool = False,
         log: Callable[[dict], None] | None = None,
     ) -> None:
@@ -44,6 +46,9 @@ class Evaluator:
         self.step_cap = step_cap
         self.gifs = gifs
         self.cache_dir = cache_dir
+        self.workers = workers
+        self.worker_spec = worker_spec
+        self._pool: RolloutPool | None = None
         self.progress = progress
         self.log = log or (lambda d: None)
         self._heldout: dict[int, Trajectories] = {}
@@ -83,20 +88,32 @@ class Evaluator:
         if not self.has_simulator:
             return None
         row: list[float | None] = [None] * n
-        for j in tqdm(learned, desc="rollouts", disable=not self.progress, leave=False):
-            env, job = self._env(j), self._job(j)
-            episodes = run_policy(env, policy, self.device, job)
+        jobs = [self._job(j) for j in learned]
+        results = self._rollouts(policy, learned, jobs)
+        for j, job, episodes in zip(learned, jobs, results):
             row[j] = float(np.mean([e.success for e in episodes]))
             if self.expert_success[j] is None and self.make_expert is not None:
                 expert = self.make_expert(job.task)
                 if expert is not None:
-                    self.expert_success[j] = expert_ceiling(env, expert, job, self.cache_dir)
+                    self.expert_success[j] = expert_ceiling(self._env(j), expert, job, self.cache_dir)
             if self.gifs:
                 path = save_gif(run_dir / "rollouts" / f"stage{stage + 1}_{job.task}.gif", episodes[0].frames)
                 self.log({"event": "rollout_gif", "stage": stage, "task": job.task, "path": str(path)})
         return row
 
+    def _rollouts(self, policy: torch.nn.Module, learned: list[int], jobs: list[RolloutJob]) -> list[list[Any]]:
+        """In worker processes when `workers` > 1 (episodes split over them), else here, task by task."""
+        if self.workers > 1 and self.worker_spec is not None:
+            if self._pool is None:
+                self._pool = RolloutPool(self.worker_spec, self.workers)
+            return self._pool.run(jobs, policy)
+        return [run_policy(self._env(j), policy, self.device, job)
+                for j, job in zip(tqdm(learned, desc="rollouts", disable=not self.progress, leave=False), jobs)]
+
     def close(self) -> None:
+        if self._pool is not None:
+            self._pool.close()
+            self._pool = None
         for env in self._envs.values():
             if env is not None:
                 env.close()

@@ -57,3 +57,67 @@ def save_gif(path: Path, frames: np.ndarray, scale: int = 3, fps: int = 8) -> Pa
     buf = io.BytesIO()
     imageio.mimsave(buf, list(big), format="GIF", duration=1000 / fps, loop=0)
     return atomic_write_bytes(path, buf.getvalue())
+
+
+@dataclass(frozen=True)
+class WorkerSpec:
+    """What a rollout worker needs to rebuild the policy and the env in its own process (all picklable)."""
+
+    policy_name: str
+    policy_kwargs: dict
+    source: str
+    cfg: dict  # the run's resolved config as plain containers (the env settings live in it)
+
+
+_WORKER: dict[str, Any] = {}
+
+
+def _worker_init(spec: WorkerSpec) -> None:
+    from omegaconf import OmegaConf
+
+    from crilx.models.policy import POLICIES
+    from crilx.sources import SOURCES
+
+    torch.set_num_threads(1)
+    _WORKER["policy"] = POLICIES.build(spec.policy_name, **spec.policy_kwargs)
+    _WORKER["source"] = SOURCES.build(spec.source)
+    _WORKER["cfg"] = OmegaConf.create(spec.cfg)
+    _WORKER["envs"] = {}
+
+
+def _worker_rollouts(job: RolloutJob, state: dict) -> list[Episode]:
+    envs = _WORKER["envs"]
+    if job.task not in envs:
+        envs[job.task] = _WORKER["source"].make_env(_WORKER["cfg"], job.task)
+    policy = _WORKER["policy"]
+    policy.load_state_dict(state)
+    return run_policy(envs[job.task], policy, torch.device("cpu"), job)
+
+
+class RolloutPool:
+    """Worker processes kept for the whole run, so their start-up (imports, env builds) is paid once."""
+
+    def __init__(self, spec: WorkerSpec, workers: int) -> None:
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor
+
+        self.pool = ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"), initializer=_worker_init,
+                                        initargs=(spec,))
+        self.workers = workers
+
+    def run(self, jobs: list[RolloutJob], policy: torch.nn.Module) -> list[list[Episode]]:
+        """Split each job's seeds over the workers; returns episodes per job in seed order."""
+        state = {k: v.detach().cpu() for k, v in policy.state_dict().items()}
+        futures = []
+        for job in jobs:
+            chunks = [job.seeds[i :: self.workers] for i in range(self.workers)]
+            futures.append([self.pool.submit(_worker_rollouts, RolloutJob(job.task, c, job.cap), state)
+                            for c in chunks if c])
+        out = []
+        for job, fs in zip(jobs, futures):
+            by_seed = {e.seed: e for f in fs for e in f.result()}
+            out.append([by_seed[s] for s in job.seeds])
+        return out
+
+    def close(self) -> None:
+        self.pool.shutdown(cancel_futures=True)

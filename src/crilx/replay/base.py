@@ -38,6 +38,7 @@ class StageContext:
     seed: int
     diag_dir: Path
     new_episodes: int = 0  # training demonstrations per task of this stage: replay this many per earlier task
+    last: bool = False  # no stage follows: models updated now would never replay anything
     progress: bool = False
     log: Callable[[dict], None] = field(default=lambda d: None)
     heldout: Callable[[int], Trajectories] | None = None  # held-out real data of a task in `tasks` (diagnostics only)

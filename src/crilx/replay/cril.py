@@ -79,6 +79,8 @@ class CRIL:
     def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> None:
         for task in ctx.tasks:
             self.caps[task] = int(real.of_task(task).lengths.max())
+        if ctx.last:
+            return  # nothing is replayed after the last task; training now would only cost time
         mixed = Trajectories.concat([real, replay])
         self.generator.fit(mixed.first_frames(), mixed.task, self.gen_budget.steps, self.gen_budget.batch_size,
                            progress=ctx.progress, log=ctx.log)

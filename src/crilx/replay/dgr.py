@@ -44,6 +44,8 @@ class StateReplay:
 
     def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> None:
         self.learned = sorted(set(self.learned) | set(ctx.tasks))
+        if ctx.last:
+            return  # nothing is replayed after the last task
         mixed = Trajectories.concat([real, replay])
         self.generator.fit(mixed.frames, mixed.frame_task(), self.budget.steps, self.budget.batch_size,
                            progress=ctx.progress, log=ctx.log)

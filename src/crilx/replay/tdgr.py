@@ -43,6 +43,8 @@ class TrajectoryReplay:
     def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> None:
         for task in ctx.tasks:
             self.lengths[task] = real.of_task(task).lengths.tolist()
+        if ctx.last:
+            return  # nothing is replayed after the last task
         self.generator.fit(Trajectories.concat([real, replay]), self.budget.steps, self.budget.batch_size,
                            progress=ctx.progress, log=ctx.log)
 

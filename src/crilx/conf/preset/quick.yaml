@@ -1,5 +1,6 @@
 # @package _global_
-# The default: 3 tasks, 20 training demonstrations each, budgets for a 2-core CPU.
+# The default: 3 tasks, 20 training demonstrations each, budgets sized so that the six-method, three-seed sweep
+# fits a 2-core CPU (two runs at a time, one torch thread each). Far below the paper's budgets: see preset=paper.
 preset:
   name: quick
 task_sequence:
@@ -8,16 +9,16 @@ data:
   train_episodes: 20
   heldout_episodes: 5
 train:
-  steps: 1500
-  batch_size: 64
-  curve_every: 100
+  steps: 400
+  batch_size: 32
+  curve_every: 50
 budget:
-  generator_steps: 1500
+  generator_steps: 200
   generator_batch: 32
-  predictor_steps: 2000
-  predictor_batch: 64
-  video_steps: 1000
-  video_batch: 8
+  predictor_steps: 200
+  predictor_batch: 32
+  video_steps: 40
+  video_batch: 4
   video_clip: 16
   gan_width: 32
   predictor_width: 32

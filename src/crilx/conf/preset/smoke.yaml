@@ -24,3 +24,4 @@ budget:
   video_width: 8
 eval:
   episodes: 1
+  workers: 1            # one episode per task: worker start-up would cost more than it saves
