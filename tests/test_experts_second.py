@@ -11,7 +11,10 @@ from crilx.sim.actions import STOP
 from crilx.sim.env import DiscreteEnv
 
 TASKS = ["push-v3", "sweep-into-v3", "coffee-button-v3", "faucet-open-v3", "window-open-v3"]
-SEEDS = [0, 1, 2, 3, 4]
+# a few resets per task; for window-open and sweep-into, ones that earlier versions failed
+# (a finger grazing the window bar; a cube dropping in at the hole's rim)
+SEEDS = {"window-open-v3": [15, 16, 37, 66, 73], "sweep-into-v3": [0, 5, 11, 16, 19]}
+DEFAULT_SEEDS = [0, 1, 2, 3, 4]
 PAPER_LENGTHS = (23, 124)
 
 
@@ -20,7 +23,7 @@ def test_expert_solves_fixed_resets(task: str) -> None:
     env = DiscreteEnv(task, render=False)
     expert = make_expert(task)
     try:
-        for seed in SEEDS:
+        for seed in SEEDS.get(task, DEFAULT_SEEDS):
             ep = run_expert(env, expert, seed)
             assert ep.success, f"{task} seed {seed}: no success in {ep.length} frames"
             assert PAPER_LENGTHS[0] <= ep.length <= PAPER_LENGTHS[1], f"{task} seed {seed}: {ep.length} frames"

@@ -8,9 +8,10 @@ models on the same mix, evaluate every learned task, checkpoint, drop the data.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import torch
 

@@ -7,7 +7,8 @@ synthetic: drawn in code, for tests and quick checks of the loop.
 
 from __future__ import annotations
 
-from typing import Any, Callable, Protocol
+from collections.abc import Callable
+from typing import Any, Protocol
 
 from omegaconf import DictConfig
 

@@ -43,7 +43,7 @@ class Trajectories:
 
     # -- construction -------------------------------------------------------
     @staticmethod
-    def empty() -> "Trajectories":
+    def empty() -> Trajectories:
         return Trajectories(
             np.zeros((0, *FRAME_SHAPE), np.uint8), np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64)
         )
@@ -51,7 +51,7 @@ class Trajectories:
     @staticmethod
     def from_episodes(
         episodes: list[tuple[np.ndarray, np.ndarray]], task: int | list[int], replayed: bool = False
-    ) -> "Trajectories":
+    ) -> Trajectories:
         """Join (frames (T, 64, 64, 3), actions (T,)) pairs; `task` is one id for all or one per episode."""
         if not episodes:
             return Trajectories.empty()
@@ -62,7 +62,7 @@ class Trajectories:
         return Trajectories(frames, actions, ends, np.asarray(tasks, np.int64), replayed)
 
     @staticmethod
-    def concat(parts: list["Trajectories"]) -> "Trajectories":
+    def concat(parts: list[Trajectories]) -> Trajectories:
         parts = [p for p in parts if p.num_episodes]
         if not parts:
             return Trajectories.empty()
@@ -100,7 +100,7 @@ class Trajectories:
         s, e = int(self.episode_starts[i]), int(self.episode_ends[i])
         return self.frames[s:e], self.actions[s:e]
 
-    def select(self, episode_ids: np.ndarray | list[int]) -> "Trajectories":
+    def select(self, episode_ids: np.ndarray | list[int]) -> Trajectories:
         """A copy holding only the given episodes, in the given order."""
         ids = np.asarray(episode_ids, np.int64)
         if not len(ids):
@@ -115,7 +115,7 @@ class Trajectories:
             self.replayed,
         )
 
-    def of_task(self, task: int) -> "Trajectories":
+    def of_task(self, task: int) -> Trajectories:
         return self.select(np.flatnonzero(self.task == task))
 
     def first_frames(self) -> np.ndarray:

@@ -6,8 +6,8 @@ moving object (a drawer handle being pulled, a puck being pushed).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 

@@ -8,9 +8,10 @@ strategy it has; what differs between methods is declared here as data.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Protocol
+from typing import Any, Protocol
 
 import torch
 from omegaconf import DictConfig
