@@ -11,8 +11,8 @@ from crilx.sim.actions import STOP
 from crilx.sim.env import DiscreteEnv
 
 TASKS = ["push-v3", "sweep-into-v3", "coffee-button-v3", "faucet-open-v3", "window-open-v3"]
-# a few resets per task; for window-open and sweep-into, ones that earlier versions failed
-# (a finger grazing the window bar; a cube dropping in at the hole's rim)
+# a few resets per task; for window-open and sweep-into, resets where a 1 cm approach
+# tolerance lets the finger graze the window bar, or a plain push leaves the cube on the hole's rim
 SEEDS = {"window-open-v3": [15, 16, 37, 66, 73], "sweep-into-v3": [0, 5, 11, 16, 19]}
 DEFAULT_SEEDS = [0, 1, 2, 3, 4]
 PAPER_LENGTHS = (23, 124)

@@ -32,7 +32,8 @@ PLUS_FINGER_OUTER = FINGER_OUTER_Y  # the +y finger's far side: the object ahead
 MINUS_FINGER_INNER = -FINGER_INNER_Y  # the -y finger's inner side: the object between the fingers
 
 
-def _move(axis: int, sign: float) -> int:
+def unit_move(axis: int, sign: float) -> int:
+    """The discrete action moving one unit along `axis` (0 x, 1 y, 2 z) in the direction of `sign`."""
     return 1 + 2 * axis + (0 if sign > 0 else 1)
 
 
@@ -148,23 +149,23 @@ class SlidingPushExpert:
         other = 1 - pose.axis
         off = pose.contact[other] - tcp[other]
         if abs(off) > self.aim_tol:
-            return _move(other, off)
-        return _move(pose.axis, pose.sign)
+            return unit_move(other, off)
+        return unit_move(pose.axis, pose.sign)
 
     # -- getting there -----------------------------------------------------------
     def _travel(self, tcp: np.ndarray, obj: np.ndarray, push_z: float, pose: PushPose) -> int:
         here, target = tcp[:2], pose.ready
         err = target - here
         if np.all(np.abs(err) <= self.aim_tol):
-            return _move(2, push_z - tcp[2])
+            return unit_move(2, push_z - tcp[2])
         if tcp[2] >= obj[2] + self.clear_dz - self.aim_tol:  # above the object: any flat path is free
-            return _move(0, err[0]) if abs(err[0]) > self.aim_tol else _move(1, err[1])
+            return unit_move(0, err[0]) if abs(err[0]) > self.aim_tol else unit_move(1, err[1])
         for path in self._flat_paths(here, target):
             if not _path_hits(path, obj[:2], self.clearance):
                 step = path[1] - path[0]
                 axis = int(np.argmax(np.abs(step)))
-                return _move(axis, step[axis])
-        return _move(2, 1.0)
+                return unit_move(axis, step[axis])
+        return unit_move(2, 1.0)
 
     def _flat_paths(self, here: np.ndarray, target: np.ndarray) -> list[list[np.ndarray]]:
         """Axis-aligned paths from here to target: L-shapes, then L-shapes after backing off 1-2 cm."""

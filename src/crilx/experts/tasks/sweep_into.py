@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from crilx.experts.base import EXPERTS
-from crilx.experts.tasks.push import FINGER_INNER_Y, FINGER_OUTER_Y, MINUS_FINGER_INNER, SlidingPushExpert, _move
+from crilx.experts.tasks.push import FINGER_INNER_Y, FINGER_OUTER_Y, MINUS_FINGER_INNER, SlidingPushExpert, unit_move
 from crilx.sim.env import DiscreteEnv
 
 TABLE_TOP = 0.05  # this scene's table surface (the cube rests at z 0.07)
@@ -56,10 +56,10 @@ class SweepIntoExpert(SlidingPushExpert):
         pressing = tcp[2] <= obj[2] + self.object_radius + 0.002  # resting on the top, not hovering over it
         finger_on_top = abs(tcp[0] - obj[0]) <= self.aim_tol + 0.005 and tcp[1] - FINGER_OUTER_Y < obj[1] + 0.01
         if pressing:
-            return _move(1, 1.0) if finger_on_top else _move(2, 1.0)
+            return unit_move(1, 1.0) if finger_on_top else unit_move(2, 1.0)
         err = over - tcp[:2]
         if np.all(np.abs(err) <= self.aim_tol):
-            return _move(2, -1.0) if tcp[2] > PRESS_Z + self.aim_tol else _move(1, 1.0)
+            return unit_move(2, -1.0) if tcp[2] > PRESS_Z + self.aim_tol else unit_move(1, 1.0)
         if tcp[2] < TABLE_TOP + 0.005:
-            return _move(2, 1.0)
-        return _move(0, err[0]) if abs(err[0]) > self.aim_tol else _move(1, err[1])
+            return unit_move(2, 1.0)
+        return unit_move(0, err[0]) if abs(err[0]) > self.aim_tol else unit_move(1, err[1])
