@@ -22,7 +22,7 @@ def test_the_paper_methods_and_presets_exist():
 def test_every_method_composes_and_validates_with_every_preset(method, preset, tmp_path):
     cfg = compose_config([f"+method={method}", f"preset={preset}", f"out_root={tmp_path}"])
     assert cfg.method.name == method
-    assert cfg.replay.name == method
+    assert cfg.replay.name == method.split("_")[0]
     validate(cfg)
 
 
