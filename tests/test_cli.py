@@ -44,3 +44,16 @@ def test_a_sweep_writes_one_results_file_per_run(tmp_path):
         "multirun/smoke/rehearsal/seed=0/results.json", "multirun/smoke/rehearsal/seed=1/results.json"]
     for p in files:
         assert json.loads((tmp_path / p).read_text())["status"] == "complete"
+
+
+@pytest.mark.slow
+def test_worker_pools_start_inside_the_joblib_launcher(tmp_path):
+    """Rollout (and collection) pools are spawned from a joblib worker: its 'loky' start method must not leak."""
+    from conftest import TINY
+
+    args = ["+method=finetune", *TINY, "eval.episodes=2", "eval.workers=2", f"out_root={tmp_path / 'm'}",
+            f"data.root={tmp_path / 'data'}", "hydra/launcher=joblib", "hydra.launcher.n_jobs=1", "-m"]
+    r = _run(args, tmp_path)
+    assert r.returncode == 0, r.stderr[-3000:]
+    out = json.loads(next((tmp_path / "m").rglob("results.json")).read_text())
+    assert out["status"] == "complete" and len(out["success"]) == 2

@@ -9,7 +9,6 @@ rerun picks up from there.
 
 from __future__ import annotations
 
-import multiprocessing as mp
 import shutil
 import sys
 from collections.abc import Callable, Mapping
@@ -25,6 +24,7 @@ from filelock import Timeout
 from crilx.data.seeds import episode_seed
 from crilx.data.store import DemoSpec, DemoStore, StoreError
 from crilx.io import atomic_write
+from crilx.parallel import spawn_context
 from crilx.sim.env import DiscreteEnv, EnvSettings
 from crilx.sim.render import ensure_backend
 from crilx.sim.rollout import Episode
@@ -128,7 +128,7 @@ def _executor(workers: int) -> Executor:
     if workers <= 1:
         return _InlineExecutor()
     ensure_backend()  # probe once here; spawned workers inherit the choice through the environment
-    return ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"))
+    return ProcessPoolExecutor(max_workers=workers, mp_context=spawn_context())
 
 
 @dataclass

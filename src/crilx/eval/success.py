@@ -99,10 +99,11 @@ class RolloutPool:
     """Worker processes kept for the whole run, so their start-up (imports, env builds) is paid once."""
 
     def __init__(self, spec: WorkerSpec, workers: int) -> None:
-        import multiprocessing as mp
         from concurrent.futures import ProcessPoolExecutor
 
-        self.pool = ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"), initializer=_worker_init,
+        from crilx.parallel import spawn_context
+
+        self.pool = ProcessPoolExecutor(workers, mp_context=spawn_context(), initializer=_worker_init,
                                         initargs=(spec,))
         self.workers = workers
 
