@@ -52,8 +52,8 @@ def test_worker_pools_start_inside_the_joblib_launcher(tmp_path):
     from conftest import TINY
 
     args = ["+method=finetune", *TINY, "eval.episodes=2", "eval.workers=2", f"out_root={tmp_path / 'm'}",
-            f"data.root={tmp_path / 'data'}", "hydra/launcher=joblib", "hydra.launcher.n_jobs=1", "-m"]
-    r = _run(args, tmp_path)
+            f"data.root={tmp_path / 'data'}", "seed=0,1", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", "-m"]
+    r = _run(args, tmp_path)  # n_jobs=1 would run in-process; two jobs make joblib start its own workers
     assert r.returncode == 0, r.stderr[-3000:]
-    out = json.loads(next((tmp_path / "m").rglob("results.json")).read_text())
-    assert out["status"] == "complete" and len(out["success"]) == 2
+    outs = [json.loads(p.read_text()) for p in (tmp_path / "m").rglob("results.json")]
+    assert len(outs) == 2 and all(o["status"] == "complete" and len(o["success"]) == 2 for o in outs)
