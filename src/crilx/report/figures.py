@@ -173,7 +173,7 @@ def success_bars_figure(
     ax.grid(axis="y", color="0.9", linewidth=0.6)
     ax.set_axisbelow(True)
     ax.spines[["top", "right"]].set_visible(False)
-    ax.legend(fontsize=8, ncols=min(len(series) + 1, 7), loc="upper center", bbox_to_anchor=(0.5, -0.28), frameon=False)
+    ax.legend(fontsize=8, ncols=min(len(series) + 1, 4), loc="upper center", bbox_to_anchor=(0.5, -0.28), frameon=False)
     return fig
 
 
@@ -200,7 +200,7 @@ def save_figure(fig: Figure, out: Path, stem: str, formats: Sequence[str] = ("pn
         written.append(
             atomic_write(
                 out / f"{stem}.{fmt}",
-                lambda f, fmt=fmt, meta=meta: fig.savefig(f, format=fmt, dpi=SAVE_DPI, metadata=meta),
+                lambda f, fmt=fmt, meta=meta: fig.savefig(f, format=fmt, dpi=SAVE_DPI, metadata=meta, bbox_inches="tight"),
             )
         )
     return written
