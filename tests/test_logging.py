@@ -36,3 +36,16 @@ def test_wandb_config_groups_and_tags(tmp_path, monkeypatch):
     assert seen["mode"] == "offline"
     assert seen["group"] == "grouped/rehearsal" and "seed=3" in seen["tags"] and seen["project"] == "crilx"
     assert seen["config"]["method"]["name"] == "rehearsal"
+
+
+def test_replay_grids_and_rollout_gifs_reach_wandb(tmp_path, monkeypatch):
+    monkeypatch.delenv("WANDB_MODE", raising=False)
+    run_tiny(tmp_path, "cril", "logger=wandb")
+    run_dir = tmp_path / "out" / "cril"
+    events = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
+    images = {e["key"] for e in events if e.get("event") == "image"}
+    videos = {e["key"] for e in events if e.get("event") == "video"}
+    assert "replay/task2/first_frames" in images
+    assert {"rollouts/synth-red", "rollouts/synth-green"} <= videos
+    media = list((run_dir / "wandb").rglob("media/**/*.*"))
+    assert any(p.suffix == ".png" for p in media) and any(p.suffix == ".gif" for p in media), media

@@ -119,6 +119,8 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
         with clock("replay_generate"):
             replay = parts.strategy.before_task(ctx)
         parts.stream.record_replay(replay, parts.strategy.keeps_real_data)
+        for png in sorted(ctx.diag_dir.glob("*.png")):
+            parts.logger.image(f"replay/task{stage.index + 1}/{png.stem}", png)
         state.replay_stats.append(_replay_stats(stage.index, real, replay))
         mixed = Trajectories.concat([real, replay])
 

@@ -133,7 +133,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
         gifs=cfg.eval.gifs, cache_dir=Path(cfg.data.root), workers=cfg.eval.workers,
         worker_spec=WorkerSpec(cfg.policy.name, {"frame_size": cfg.data.env.frame_size, **pcfg},
                                cfg.task_sequence.name, OmegaConf.to_container(cfg, resolve=True)),
-        progress=cfg.progress, log=logger.log,
+        progress=cfg.progress, log=logger.log, media=logger.video,
     )
     if saved is not None and saved.get("expert_success"):
         evaluator.expert_success = saved["expert_success"]

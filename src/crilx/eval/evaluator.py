@@ -36,6 +36,7 @@ class Evaluator:
         worker_spec: WorkerSpec | None = None,
         progress: bool = False,
         log: Callable[[dict], None] | None = None,
+        media: Callable[[str, Path], None] | None = None,
     ) -> None:
         self.stream = stream
         self.task_names = task_names
@@ -52,6 +53,7 @@ class Evaluator:
         self._pool: RolloutPool | None = None
         self.progress = progress
         self.log = log or (lambda d: None)
+        self.media = media or (lambda key, path: None)  # a rollout GIF to show beside the metrics
         self._heldout: dict[int, Trajectories] = {}
         self._envs: dict[int, Any] = {}
         self.expert_success: list[float | None] = [None] * len(task_names)
@@ -99,7 +101,7 @@ class Evaluator:
                     self.expert_success[j] = expert_ceiling(self._env(j), expert, job, self.cache_dir)
             if self.gifs:
                 path = save_gif(run_dir / "rollouts" / f"stage{stage + 1}_{job.task}.gif", episodes[0].frames)
-                self.log({"event": "rollout_gif", "stage": stage, "task": job.task, "path": str(path)})
+                self.media(f"rollouts/{job.task}", path)
         return row
 
     def _rollouts(self, policy: torch.nn.Module, learned: list[int], jobs: list[RolloutJob]) -> list[list[Any]]:
