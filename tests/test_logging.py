@@ -14,9 +14,7 @@ def test_wandb_offline_run_is_written_locally(tmp_path, monkeypatch):
     offline = list((run_dir / "wandb").glob("offline-run-*"))
     assert len(offline) == 1, list((run_dir / "wandb").iterdir())
     assert list(offline[0].glob("*.wandb")), "the offline run file must exist"
-    meta = json.loads(next(offline[0].rglob("wandb-metadata.json")).read_text()) if list(
-        offline[0].rglob("wandb-metadata.json")) else {}
-    assert isinstance(meta, dict)
+    assert next(offline[0].glob("*.wandb")).stat().st_size > 0, "the offline run must hold the logged data"
     events = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
     assert {"start", "curve", "stage_done", "summary"} <= {e.get("event") for e in events}
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import torch
 
 from crilx.eval.evaluator import Evaluator
@@ -176,8 +177,6 @@ def _curve_recorder(parts: LoopParts, state: RunState, stage: Stage) -> Callable
 
 def _replay_stats(stage: int, real: Trajectories, replay: Trajectories) -> dict[str, Any]:
     """Action histograms of real and replayed data: a cheap measure of replay quality."""
-    import numpy as np
-
     def hist(t: Trajectories) -> list[int]:
         return np.bincount(t.actions, minlength=7).tolist() if t.num_frames else [0] * 7
 

@@ -27,6 +27,7 @@ from crilx.eval.success import WorkerSpec
 from crilx.io import atomic_write_json
 from crilx.loggers import build_logger
 from crilx.models.augment import AugmentConfig
+from crilx.models.dcgan import num_bytes
 from crilx.models.policy import POLICIES
 from crilx.replay import build_replay
 from crilx.sources import source_of
@@ -104,10 +105,11 @@ def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     stream = TaskStream(demos, splits)
     data_seconds = time.perf_counter() - t0
 
-    pcfg = {k: v for k, v in OmegaConf.to_container(cfg.policy, resolve=True).items() if k not in ("name", "augment")}
-    policy = POLICIES.build(cfg.policy.name, frame_size=cfg.data.env.frame_size, **pcfg)
-    aug = cfg.policy.get("augment") or {}
-    augment_cfg = AugmentConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in OmegaConf.to_container(aug).items()})  # type: ignore[union-attr]
+    policy_cfg = OmegaConf.to_container(cfg.policy, resolve=True)
+    augment = policy_cfg.pop("augment", None) or {}  # type: ignore[union-attr]
+    policy_kwargs = {"frame_size": cfg.data.env.frame_size, **{k: v for k, v in policy_cfg.items() if k != "name"}}
+    policy = POLICIES.build(cfg.policy.name, **policy_kwargs)
+    augment_cfg = AugmentConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in augment.items()})
     trainer = PolicyTrainer(policy, cfg.train.lr, augment_cfg, device, seed=cfg.seed)
     strategy = build_replay(cfg, len(tasks), device, seed=cfg.seed + 1)
 
@@ -131,7 +133,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
         stream, tasks, device, episodes=cfg.eval.episodes, eval_seed=cfg.eval.seed,
         make_env=lambda t: source.make_env(cfg, t), make_expert=source.make_expert, step_cap=source.step_cap,
         gifs=cfg.eval.gifs, cache_dir=Path(cfg.data.root), workers=cfg.eval.workers,
-        worker_spec=WorkerSpec(cfg.policy.name, {"frame_size": cfg.data.env.frame_size, **pcfg},
+        worker_spec=WorkerSpec(cfg.policy.name, policy_kwargs,
                                cfg.task_sequence.name, OmegaConf.to_container(cfg, resolve=True)),
         progress=cfg.progress, log=logger.log, media=logger.video,
     )
@@ -146,15 +148,15 @@ def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
 
     def results(st: RunState, status: str) -> dict[str, Any]:
         elapsed = prior_seconds + time.perf_counter() - started
+        kept = strategy.memory_bytes()
         return {
             "method": cfg.method.name, "seed": cfg.seed, "sweep": cfg.sweep, "preset": cfg.preset.name,
             "tasks": tasks, "offline": bool(strategy.offline), "status": status,
             "accuracy": st.accuracy, "success": st.success, "expert_success": evaluator.expert_success,
             "curve": st.curve, "task_boundaries": st.task_boundaries, "replay_stats": st.replay_stats,
             "timings": {**st.timings, "data_load": data_seconds, "total": elapsed, "stages": st.stage_timings},
-            "memory_bytes": strategy.memory_bytes(),
-            "memory": {"replay_bytes": strategy.memory_bytes(),
-                       "policy_bytes": sum(p.numel() * p.element_size() for p in policy.parameters())},
+            "memory_bytes": kept,
+            "memory": {"replay_bytes": kept, "policy_bytes": num_bytes(policy)},
             "data_access": stream.ledger_dicts(), "device": str(device),
             "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
             "config_digest": digest, "config": OmegaConf.to_container(cfg, resolve=True), "versions": versions(),

@@ -9,7 +9,7 @@ import numpy as np
 import torch
 from omegaconf import DictConfig, OmegaConf
 
-from crilx.models.convert import to_tensor, uint8_to_float
+from crilx.models.convert import to_tensor
 from crilx.models.registry import GENERATORS, PREDICTORS
 from crilx.sim.actions import NUM_ACTIONS
 
@@ -51,8 +51,3 @@ def label_frames(policy: torch.nn.Module, frames: np.ndarray, device: torch.devi
     return torch.cat(out).numpy().astype(np.int64) if out else np.zeros(0, np.int64)
 
 
-def param_bytes(*modules: torch.nn.Module) -> int:
-    return int(sum(p.numel() * p.element_size() for m in modules for p in m.parameters()))
-
-
-__all__ = ["FitBudget", "build_generator", "build_predictor", "label_frames", "uint8_to_float"]
