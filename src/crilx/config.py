@@ -30,6 +30,7 @@ class EnvSchema:
     camera: str = "topview"
     shadows: bool = False
     reflections: bool = False
+    msaa_samples: int = 0
 
 
 @dataclass
@@ -150,10 +151,13 @@ def validate(cfg: DictConfig) -> None:
             raise ConfigError("device=cuda but no CUDA device is available; allowed here: auto, cpu")
     for key in ("data.train_episodes", "train.steps", "train.batch_size", "train.lr", "train.curve_every"):
         _positive(cfg, key)
-    for key in ("data.heldout_episodes", "eval.episodes", "threads", "data.workers", "eval.workers") + tuple(
+    for key in ("data.heldout_episodes", "eval.episodes", "threads", "data.workers", "eval.workers",
+                "data.env.settle_steps", "data.env.msaa_samples") + tuple(
         f"budget.{k}" for k in cfg.budget
     ):
         _positive(cfg, key, allow_zero=True)
+    if cfg.data.env.frame_size != 64:
+        raise ConfigError(f"data.env.frame_size={cfg.data.env.frame_size} is invalid; allowed: 64 (the models' input size)")
     if cfg.data.heldout_episodes < 1:
         raise ConfigError("data.heldout_episodes=0 is invalid; allowed: >= 1 (held-out accuracy needs them)")
     if cfg.data.heldout_episodes > cfg.data.train_episodes:

@@ -31,6 +31,7 @@ data:
     camera: topview
     shadows: false
     reflections: false
+    msaa_samples: 0     # anti-aliasing; off: 2.4x faster under OSMesa, and the reach goal is still 4-6 pixels
 
 train:
   steps: 1500           # policy optimisation steps per task

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from crilx.sim.actions import MOVES, STOP
-from crilx.sim.render import ensure_backend
+from crilx.sim.render import FrameRenderer, ensure_backend
 
 FRAME_SIZE = 64
 CAMERA = "topview"
@@ -22,6 +22,7 @@ class EnvSettings:
     camera: str = CAMERA
     shadows: bool = False
     reflections: bool = False
+    msaa_samples: int = 0  # multisample anti-aliasing costs 2.4x render time under OSMesa; the goal stays visible without
 
 
 class DiscreteEnv:
@@ -30,6 +31,11 @@ class DiscreteEnv:
     A move is one env step with a unit action on one axis (gripper effort 0), then
     `settle_steps` zero-action steps so that the scene comes to rest; the frame is
     rendered before every decision. `success` is Meta-World's own `info["success"]`.
+
+    Only the last of a move's env steps goes through Meta-World's full `step`: the
+    others run its physics alone (`_physics_step`), skipping the observation and reward
+    it would compute and throw away, which were two thirds of a move's cost. The state
+    they leave is the same to the bit, so the recorded data does not change.
     """
 
     def __init__(self, task: str, settings: EnvSettings = EnvSettings(), render: bool = True) -> None:
@@ -49,7 +55,11 @@ class DiscreteEnv:
         self.env.seeded_rand_vec = True
         self.env.max_path_length = 10**9  # the discrete wrapper, not Meta-World, caps episode length
         s = settings.frame_size
-        self.renderer = mujoco.Renderer(self.env.model, s, s) if render else None
+        self.renderer = (
+            FrameRenderer(self.env.model, s, settings.camera, settings.shadows, settings.reflections,
+                          settings.msaa_samples)
+            if render else None
+        )
         self.obs: np.ndarray | None = None
         self.info: dict = {}
 
@@ -76,14 +86,26 @@ class DiscreteEnv:
         if action != STOP:
             move = np.zeros(4)
             move[:3] = MOVES[action]
-            self._env_step(move)
             zero = np.zeros(4)
-            for _ in range(self.settings.settle_steps):
-                self._env_step(zero)
+            steps = [move] + [zero] * self.settings.settle_steps
+            for a in steps[:-1]:
+                self._physics_step(a)
+            self._env_step(steps[-1])
         return self.render(), bool(self.info.get("success", False))
 
     def _env_step(self, a: np.ndarray) -> None:
         self.obs, _, _, _, self.info = self.env.step(a)
+
+    def _physics_step(self, a: np.ndarray) -> None:
+        """Meta-World's `step` up to and including the simulation, without its observation and reward."""
+        env = self.env
+        env.set_xyz_action(a[:3])
+        env.do_simulation([a[-1], -a[-1]], n_frames=env.frame_skip)
+        env.curr_path_length += 1
+        for site in env._target_site_config:
+            env._set_pos_site(*site)
+        if not env._did_see_sim_exception:
+            self._mujoco.mj_forward(env.model, env.data)
 
     @property
     def success(self) -> bool:
@@ -93,11 +115,7 @@ class DiscreteEnv:
         """(64, 64, 3) uint8 frame from the top-view camera (shadows and reflections as configured)."""
         if self.renderer is None:
             return np.zeros((self.settings.frame_size, self.settings.frame_size, 3), np.uint8)
-        self.renderer.update_scene(self.env.data, camera=self.settings.camera)
-        flags = self.renderer.scene.flags
-        flags[self._mujoco.mjtRndFlag.mjRND_SHADOW] = int(self.settings.shadows)
-        flags[self._mujoco.mjtRndFlag.mjRND_REFLECTION] = int(self.settings.reflections)
-        return self.renderer.render().copy()
+        return self.renderer.render(self.env.data)
 
     def close(self) -> None:
         if self.renderer is not None:

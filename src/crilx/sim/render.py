@@ -11,6 +11,8 @@ import os
 import subprocess
 import sys
 
+import numpy as np
+
 _PROBE = "import mujoco; r = mujoco.Renderer(mujoco.MjModel.from_xml_string('<mujoco/>'), 8, 8); r.render()"
 _CHOSEN: str | None = None
 
@@ -35,20 +37,34 @@ def _has_gpu_device() -> bool:
     return bool(glob.glob("/dev/nvidia[0-9]*") or glob.glob("/dev/dri/renderD*"))
 
 
+def _preferred() -> list[str]:
+    return ["egl", "osmesa"] if _has_gpu_device() else ["osmesa", "egl"]
+
+
+# Preselect (without probing) at import, so that `import mujoco` anywhere after importing crilx.sim loads
+# the backend crilx will use; `ensure_backend` then probes it.
+_USER_CHOICE = os.environ.get("MUJOCO_GL")
+if _USER_CHOICE is None and "mujoco" not in sys.modules:
+    os.environ["MUJOCO_GL"] = os.environ["PYOPENGL_PLATFORM"] = _preferred()[0]
+
+
 def ensure_backend() -> str:
     """Set MUJOCO_GL to a backend that renders here: the user's choice, else EGL, else OSMesa."""
     global _CHOSEN
     if _CHOSEN is not None:
         return _CHOSEN
-    wanted = os.environ.get("MUJOCO_GL")
+    wanted = _USER_CHOICE
     if wanted and os.environ.get("CRILX_GL_CHECKED") == wanted:  # a parent process already probed it
         _CHOSEN = wanted
         return wanted
-    candidates = [wanted] if wanted else (["egl", "osmesa"] if _has_gpu_device() else ["osmesa", "egl"])
-    for backend in candidates:
+    for backend in [wanted] if wanted else _preferred():
         if _works(backend):
-            os.environ["MUJOCO_GL"] = backend
-            os.environ["PYOPENGL_PLATFORM"] = backend
+            if "mujoco" in sys.modules and os.environ.get("MUJOCO_GL") != backend:
+                raise RenderBackendError(
+                    f"mujoco was imported before crilx chose its GL backend ({backend}): import crilx.sim.env "
+                    f"first, or set MUJOCO_GL={backend}"
+                )
+            os.environ["MUJOCO_GL"] = os.environ["PYOPENGL_PLATFORM"] = backend
             os.environ["CRILX_GL_CHECKED"] = backend
             _CHOSEN = backend
             return backend
@@ -57,3 +73,54 @@ def ensure_backend() -> str:
     raise RenderBackendError(
         "no headless OpenGL backend works (tried egl, osmesa): install OSMesa with `apt-get install libosmesa6`"
     )
+
+
+class FrameRenderer:
+    """Offscreen RGB frames of one model from one named camera, safe beside other renderers in the process.
+
+    MuJoCo's own `Renderer` binds its offscreen framebuffer once, at creation; after
+    another context in the same process is made current or freed, OSMesa draws into
+    the wrong buffer and frames come back dark or torn. Binding it before every frame
+    costs nothing measurable and keeps each frame right.
+    """
+
+    def __init__(self, model, size: int, camera: str, shadows: bool = False, reflections: bool = False,
+                 msaa_samples: int = 0) -> None:
+        ensure_backend()
+        import mujoco
+
+        self._mj = mujoco
+        vis = model.vis
+        vis.quality.offsamples = int(msaa_samples)
+        vis.global_.offwidth, vis.global_.offheight = size, size  # the buffer holds only what is read back
+        self.model = model
+        self.gl = mujoco.GLContext(size, size)
+        self.gl.make_current()
+        self.context = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150)
+        self.scene = mujoco.MjvScene(model, maxgeom=1000)
+        self.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = int(shadows)
+        self.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = int(reflections)
+        self.option = mujoco.MjvOption()
+        self.camera = mujoco.MjvCamera()
+        self.camera.type = mujoco.mjtCamera.mjCAMERA_FIXED
+        self.camera.fixedcamid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, camera)
+        if self.camera.fixedcamid < 0:
+            raise ValueError(f"the model has no camera named '{camera}'")
+        self.rect = mujoco.MjrRect(0, 0, size, size)
+        self._out = np.empty((size, size, 3), np.uint8)
+
+    def render(self, data) -> np.ndarray:
+        """(size, size, 3) uint8, top row first."""
+        mj = self._mj
+        self.gl.make_current()
+        mj.mjr_setBuffer(mj.mjtFramebuffer.mjFB_OFFSCREEN, self.context)
+        mj.mjv_updateScene(self.model, data, self.option, None, self.camera, mj.mjtCatBit.mjCAT_ALL, self.scene)
+        mj.mjr_render(self.rect, self.scene, self.context)
+        mj.mjr_readPixels(self._out, None, self.rect, self.context)
+        return np.flipud(self._out).copy()
+
+    def close(self) -> None:
+        if self.gl is not None:
+            self.context.free()
+            self.gl.free()
+            self.gl = None

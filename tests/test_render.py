@@ -1,0 +1,125 @@
+"""What the top-view frame shows, and that rendering stays right beside other renderers in the process."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from crilx.sim.env import DiscreteEnv, EnvSettings
+
+
+def _changed_pixels(a: np.ndarray, b: np.ndarray) -> int:
+    return int((np.abs(a.astype(int) - b.astype(int)).sum(-1) > 30).sum())
+
+
+def _hidden_site(env: DiscreteEnv, index) -> np.ndarray:
+    """The frame with the given sites made transparent."""
+    rgba = env.env.model.site_rgba
+    old = rgba[index].copy()
+    rgba[index, 3] = 0.0
+    try:
+        return env.render()
+    finally:
+        rgba[index] = old
+
+
+def _hidden_geoms(env: DiscreteEnv, index) -> np.ndarray:
+    """The frame with the given geoms moved to group 5, which the renderer does not draw (their
+    materials, not their rgba, give most geoms their colour, so alpha cannot hide them)."""
+    group = env.env.model.geom_group
+    old = group[index].copy()
+    group[index] = 5
+    try:
+        return env.render()
+    finally:
+        group[index] = old
+
+
+@pytest.fixture(scope="module")
+def push():
+    env = DiscreteEnv("push-v3")
+    env.reset(3)
+    yield env
+    env.close()
+
+
+def _ids(env: DiscreteEnv, kind: str, pick) -> list[int]:
+    import mujoco
+
+    m = env.env.model
+    if kind == "site":
+        ids = [i for i in range(m.nsite) if pick(mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_SITE, i) or "")]
+    else:
+        ids = [i for i in range(m.ngeom) if pick(mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, m.geom_bodyid[i]) or "")]
+    return np.asarray(ids, dtype=np.int64)
+
+
+def test_frame_is_64x64_rgb_and_not_blank(push):
+    frame = push.render()
+    assert frame.shape == (64, 64, 3) and frame.dtype == np.uint8
+    assert frame.std() > 10
+
+
+def test_frame_shows_the_goal(push):
+    goal = _ids(push, "site", lambda n: n == "goal")
+    assert len(goal), "push-v3 has a goal site"
+    assert _changed_pixels(push.render(), _hidden_site(push, goal)) >= 2
+
+
+def test_frame_shows_the_objects():
+    env = DiscreteEnv("button-press-v3")  # push's puck starts under the gripper, hidden from the top view
+    frame = env.reset(0)
+    for body in ("buttonbox", "button"):
+        assert _changed_pixels(frame, _hidden_geoms(env, _ids(env, "geom", lambda n, b=body: n == b))) >= 10
+    env.close()
+
+
+def test_frame_shows_the_arm(push):
+    arm = _ids(push, "geom", lambda n: n.startswith("right_") or n in ("hand", "rightclaw", "leftclaw"))
+    assert _changed_pixels(push.render(), _hidden_geoms(push, arm)) >= 100
+
+
+def test_a_move_shows_in_the_frame():
+    env = DiscreteEnv("reach-v3")
+    before = env.reset(0)
+    after, _ = env.step(1)  # +x
+    assert _changed_pixels(before, after) > 0
+    env.close()
+
+
+def test_frames_stay_right_when_other_renderers_come_and_go():
+    """Another env created and freed in the same process must not corrupt this one's frames."""
+    env = DiscreteEnv("reach-v3")
+    reference = env.reset(5)
+    other = DiscreteEnv("button-press-v3")
+    other.reset(1)
+    np.testing.assert_array_equal(env.render(), reference)
+    other.close()
+    del other
+    np.testing.assert_array_equal(env.render(), reference)
+    env.close()
+
+
+def test_physics_only_steps_leave_the_same_state_as_full_steps():
+    """A move's inner steps skip Meta-World's observation and reward; the state must not notice."""
+
+    class FullSteps(DiscreteEnv):
+        def _physics_step(self, a):
+            self._env_step(a)
+
+    fast, full = DiscreteEnv("push-v3", render=False), FullSteps("push-v3", render=False)
+    fast.reset(11)
+    full.reset(11)
+    for action in (1, 3, 3, 6, 2, 5):
+        _, s_fast = fast.step(action)
+        _, s_full = full.step(action)
+        assert s_fast == s_full
+        np.testing.assert_array_equal(fast.env.data.qpos, full.env.data.qpos)
+        np.testing.assert_array_equal(fast.env.data.qvel, full.env.data.qvel)
+    np.testing.assert_array_equal(fast.tcp, full.tcp)
+
+
+def test_anti_aliasing_is_a_setting_that_changes_the_frame():
+    plain, smooth = DiscreteEnv("reach-v3"), DiscreteEnv("reach-v3", EnvSettings(msaa_samples=4))
+    a, b = plain.reset(2), smooth.reset(2)
+    assert 0 < _changed_pixels(a, b) < 64 * 64 // 4
