@@ -105,7 +105,7 @@ def test_physics_only_steps_leave_the_same_state_as_full_steps():
 
     class FullSteps(DiscreteEnv):
         def _physics_step(self, a):
-            self._env_step(a)
+            self._env_step(np.zeros(4) if a is None else a)
 
     fast, full = DiscreteEnv("push-v3", render=False), FullSteps("push-v3", render=False)
     fast.reset(11)

@@ -41,7 +41,12 @@ def _fake(n: int, tasks: int = 2, seed: int = 0):
 
 
 def bench_collection(frames: int) -> dict[str, Any]:
-    """Frames/s of `collect` (expert + physics + rendering + store) vs rendering alone."""
+    """Frames/s of `collect` (expert + physics + rendering + store, one worker) vs rendering alone.
+
+    Physics alone is measured too: each frame costs 21 env steps (a move and 20 settle
+    steps) that rendering-only does not pay, so render and physics together set the
+    limit a collector can reach; both ratios are reported.
+    """
     from crilx.data.collect import collect
     from crilx.data.store import DemoSpec, DemoStore
     from crilx.experts import make_expert
@@ -51,14 +56,22 @@ def bench_collection(frames: int) -> dict[str, Any]:
     env.reset(0)
     render_fps = _rate(frames, lambda: [env.render() for _ in range(frames)])
     env.close()
+    physics = DiscreteEnv("reach-v3", render=False)
+    rng = np.random.default_rng(0)
+    physics.reset(0)
+    moves = max(20, frames // 4)
+    physics_fps = _rate(moves, lambda: [physics.step(int(a)) for a in rng.integers(1, 7, moves)])
+    physics.close()
     with tempfile.TemporaryDirectory() as tmp:
         spec = DemoSpec("reach-v3", max(1, frames // 38), 123, EnvSettings(), make_expert("reach-v3").version)
         t = time.perf_counter()
         out = collect([spec], DemoStore(tmp), workers=1, progress=False)
         n = out["reach-v3"].num_frames
         collect_fps = n / (time.perf_counter() - t)
-    return {"render_fps": render_fps, "collect_fps": collect_fps, "ratio": collect_fps / render_fps,
-            "note": "collect also steps the physics (21 env steps per frame) and builds the env once"}
+    limit = 1.0 / (1.0 / render_fps + 1.0 / physics_fps)
+    return {"render_fps": render_fps, "physics_fps": physics_fps, "render_plus_physics_fps": limit,
+            "collect_fps": collect_fps, "ratio": collect_fps / render_fps, "ratio_vs_simulator": collect_fps / limit,
+            "note": "one worker; collect also steps the physics (21 env steps per frame) and builds the env once"}
 
 
 def bench_policy(steps: int, batch: int, device: torch.device) -> dict[str, Any]:
@@ -220,7 +233,7 @@ def main(argv: list[str] | None = None) -> int:
                     "torch": torch.__version__},
     }
     steps = [
-        ("collection", lambda: bench_collection(k(120))),
+        ("collection", lambda: bench_collection(k(400))),
         ("policy", lambda: bench_policy(k(60 if big else 15), 1024 if big else 64, device)),
         ("predictor", lambda: bench_predictor(k(60 if big else 10), 256 if big else 64, device, 64)),
         ("wgangp_critic", lambda: bench_wgangp(k(60 if big else 10), 64 if big else 32, device, 64)),
@@ -249,6 +262,8 @@ def format_table(r: dict[str, Any]) -> str:
     c = r["collection"]
     lines.append(f"{'collect frames/s vs render-only':<34}{c['collect_fps']:>14.1f}{c['render_fps']:>14.1f}"
                  f"{c['ratio']:>8.2f}  >= 0.9")
+    lines.append(f"{'collect vs render+physics':<34}{c['collect_fps']:>14.1f}{c['render_plus_physics_fps']:>14.1f}"
+                 f"{c['ratio_vs_simulator']:>8.2f}  (physics alone {c['physics_fps']:.0f} frames/s: it limits the first ratio)")
     for key, label in (("policy", "policy train samples/s"), ("predictor", "predictor train samples/s"),
                        ("wgangp_critic", "WGAN-GP critic samples/s")):
         v = r[key]

@@ -10,6 +10,7 @@ from crilx.sim.actions import MOVES, STOP
 from crilx.sim.render import FrameRenderer, ensure_backend
 
 FRAME_SIZE = 64
+_ZERO = np.zeros(4)
 CAMERA = "topview"
 
 
@@ -86,24 +87,31 @@ class DiscreteEnv:
         if action != STOP:
             move = np.zeros(4)
             move[:3] = MOVES[action]
-            zero = np.zeros(4)
-            steps = [move] + [zero] * self.settings.settle_steps
-            for a in steps[:-1]:
-                self._physics_step(a)
-            self._env_step(steps[-1])
+            if self.settings.settle_steps == 0:
+                self._env_step(move)
+            else:
+                self._physics_step(move)
+                for _ in range(self.settings.settle_steps - 1):
+                    self._physics_step(None)
+                self._env_step(_ZERO)
         return self.render(), bool(self.info.get("success", False))
 
     def _env_step(self, a: np.ndarray) -> None:
         self.obs, _, _, _, self.info = self.env.step(a)
 
-    def _physics_step(self, a: np.ndarray) -> None:
-        """Meta-World's `step` up to and including the simulation, without its observation and reward."""
+    def _physics_step(self, a: np.ndarray | None) -> None:
+        """Meta-World's `step` up to and including the simulation, without its observation and reward.
+
+        `a=None` is a settle step (zero action): the mocap target it would set is where the
+        move's step already put it (kinematic, clipped once). The goal-site position that
+        `step` writes is recomputed by `mj_forward`, so it is skipped for every step.
+        """
         env = self.env
-        env.set_xyz_action(a[:3])
+        if a is not None:
+            env.set_xyz_action(a[:3])
+        a = _ZERO if a is None else a
         env.do_simulation([a[-1], -a[-1]], n_frames=env.frame_skip)
         env.curr_path_length += 1
-        for site in env._target_site_config:
-            env._set_pos_site(*site)
         if not env._did_see_sim_exception:
             self._mujoco.mj_forward(env.model, env.data)
 
