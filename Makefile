@@ -4,7 +4,7 @@ VENV    ?= .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 SWEEP   ?= quick
-METHODS ?= finetune,rehearsal,dgr,tdgr,cril,joint
+METHODS ?= cril,cril_vae,dgr,tdgr,finetune,rehearsal,joint
 SEEDS   ?= 0,1,2
 
 .PHONY: help setup system-deps run test test-all smoke sweep paper-tables bench lint format clean
@@ -36,8 +36,8 @@ test: setup  ## the test suite (CPU, a few minutes)
 smoke: setup  ## every method on the smoke preset, two seeds, in parallel
 	$(BIN)/crilx +method=$(METHODS) preset=smoke seed=0,1 hydra/launcher=joblib -m
 
-sweep: setup  ## the quick reproduction: six methods x three seeds, two runs at a time
-	$(BIN)/crilx +method=$(METHODS) preset=$(SWEEP) seed=$(SEEDS) threads=1 progress=false \
+sweep: setup  ## the quick reproduction: seven methods x three seeds, two runs at a time, one core each
+	$(BIN)/crilx seed=$(SEEDS) +method=$(METHODS) preset=$(SWEEP) threads=1 eval.workers=1 progress=false \
 		hydra/launcher=joblib hydra.launcher.n_jobs=2 -m
 
 paper-tables: setup  ## report multirun/$(SWEEP) into experiments/$(SWEEP)/

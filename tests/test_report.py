@@ -272,7 +272,7 @@ def test_replay_figure_stacks_one_panel_per_method(tmp_path):
     dgr = write_run(sweep, results("dgr", 1, ACCURACY[("cril", 1)]))
     write_replay(dgr, 3, ("first_frames",))
     titles = [title for title, _ in assemble(sweep).panels]
-    assert titles[0].startswith("dgr (seed 1): generated first frames replayed before task 3 (drawer-open-v3)")
+    assert titles[0].startswith("dgr (seed 1): separately generated images replayed before task 3 (drawer-open-v3)")
     assert titles[1].startswith("cril (seed 1): generated trajectories")
 
 

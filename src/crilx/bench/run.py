@@ -167,18 +167,31 @@ def bench_cril_generation(n: int, cap: int, device: torch.device, width: int) ->
 def bench_rollouts(episodes: int, device: torch.device) -> dict[str, Any]:
     from crilx.eval.success import RolloutJob, eval_seeds, run_policy
     from crilx.models.policy import CNNPolicy
+    from crilx.sim.actions import STOP
     from crilx.sim.env import DiscreteEnv
+
+    class NeverStops(torch.nn.Module):
+        """An untrained policy that cannot say stop, so every episode runs to the cap: the slow case."""
+
+        def __init__(self) -> None:
+            super().__init__()
+            self.net = CNNPolicy()
+
+        def forward(self, x: torch.Tensor) -> torch.Tensor:
+            logits = self.net(x).clone()
+            logits[:, STOP] = float("-inf")
+            return logits
 
     env = DiscreteEnv("reach-v3")
     job = RolloutJob("reach-v3", eval_seeds(1000, "reach-v3", episodes), 80)
-    policy = CNNPolicy().to(device)
+    policy = NeverStops().to(device)
     t = time.perf_counter()
     eps = run_policy(env, policy, device, job)
     seconds = time.perf_counter() - t
     moves = sum(e.length for e in eps)
     env.close()
     return {"episodes_s": episodes / seconds, "moves_s": moves / seconds, "mean_moves": moves / episodes,
-            "note": "an untrained policy; episodes run to the cap unless it stops, so this is the slow case"}
+            "note": "an untrained policy that never says stop: every episode runs to the 80-move cap"}
 
 
 def paper_data_bytes(episodes: int) -> dict[str, Any]:

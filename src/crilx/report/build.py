@@ -247,7 +247,8 @@ def _final_table(metric: str, tasks: Sequence[str], selections: Mapping[str, Sel
                 if r.expert_success is not None:
                     per_seed.setdefault(r.seed, r.expert_success)
         ceiling = (CEILING_NAME, [per_seed[k] for k in sorted(per_seed)])
-    title = f"Final {metric} per task (last row of R, mean ± std over seeds)"
+    matrix = "S" if metric == "success" else "R"
+    title = f"Final {metric} per task (last row of {matrix}, mean ± std over seeds)"
     return tables.final_row_table(title, tasks, rows, ceiling, _marks(selections), _partial_notes(selections))
 
 
@@ -306,7 +307,7 @@ def _replay_panels(selections: Mapping[str, Selection], tasks: Sequence[str]) ->
             if img is None:
                 continue
             name = f" ({tasks[img.task - 1]})" if 0 < img.task <= len(tasks) else ""
-            what = "generated trajectories" if img.kind == "trajectories" else "generated first frames"
+            what = "generated trajectories" if img.kind == "trajectories" else "separately generated images"
             panels.append((f"{method} (seed {run.seed}): {what} replayed before task {img.task}{name}", img.path))
             break
     return panels
