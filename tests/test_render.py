@@ -123,3 +123,37 @@ def test_anti_aliasing_is_a_setting_that_changes_the_frame():
     plain, smooth = DiscreteEnv("reach-v3"), DiscreteEnv("reach-v3", EnvSettings(msaa_samples=4))
     a, b = plain.reset(2), smooth.reset(2)
     assert 0 < _changed_pixels(a, b) < 64 * 64 // 4
+
+
+def _python(code: str, **env: str):
+    import os
+    import subprocess
+    import sys
+
+    clean = {k: v for k, v in os.environ.items() if not k.startswith(("MUJOCO_GL", "PYOPENGL", "CRILX_GL"))}
+    return subprocess.run([sys.executable, "-c", code], env={**clean, **env}, capture_output=True, text=True,
+                          timeout=300)
+
+
+def test_mujoco_imported_after_crilx_sim_gets_the_chosen_backend():
+    r = _python("from crilx.sim.env import DiscreteEnv\nimport mujoco\nprint(DiscreteEnv('reach-v3').reset(0).std() > 10)")
+    assert r.returncode == 0 and r.stdout.strip() == "True", r.stderr[-2000:]
+
+
+def test_mujoco_imported_first_is_a_one_line_error():
+    r = _python("import mujoco\nfrom crilx.sim.env import DiscreteEnv\nDiscreteEnv('reach-v3')")
+    assert r.returncode != 0
+    assert "mujoco was imported before crilx chose its GL backend" in r.stderr.strip().splitlines()[-1]
+
+
+def test_a_backend_that_cannot_render_is_named():
+    r = _python("from crilx.sim.env import DiscreteEnv\nDiscreteEnv('reach-v3')", MUJOCO_GL="nonsense")
+    assert r.returncode != 0
+    assert "MUJOCO_GL=nonsense cannot render here" in r.stderr.strip().splitlines()[-1]
+
+
+def test_a_parents_guess_is_not_taken_for_the_users_choice():
+    """A child that inherits the preselected (unprobed) backend still probes and may fall back."""
+    r = _python("import crilx.sim.render as r\nprint(r._USER_CHOICE)", MUJOCO_GL="osmesa",
+                CRILX_GL_PRESELECTED="osmesa")
+    assert r.returncode == 0 and r.stdout.strip() == "None", r.stderr[-2000:]

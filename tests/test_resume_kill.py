@@ -72,7 +72,7 @@ def test_sigkill_a_joblib_sweep_then_rerun_equals_an_uninterrupted_sweep(tmp_pat
     proc = subprocess.Popen(_sweep_cmd(tmp_path, "killed"), env=env, stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.time() + 900
-    while not any(r.get("status") == "complete" for r in _results(root).values() if root.exists()):
+    while not any(r.get("status") == "complete" for r in _results(root).values()):
         assert proc.poll() is None, "the sweep ended before it could be killed"
         assert time.time() < deadline
         time.sleep(0.05)

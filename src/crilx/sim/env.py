@@ -105,12 +105,12 @@ class DiscreteEnv:
         `a=None` is a settle step (zero action): the mocap target it would set is where the
         move's step already put it (kinematic, clipped once). The goal-site position that
         `step` writes is recomputed by `mj_forward`, so it is skipped for every step.
+        Gripper effort is always 0 in this action space.
         """
         env = self.env
         if a is not None:
             env.set_xyz_action(a[:3])
-        a = _ZERO if a is None else a
-        env.do_simulation([a[-1], -a[-1]], n_frames=env.frame_skip)
+        env.do_simulation([0.0, 0.0], n_frames=env.frame_skip)
         env.curr_path_length += 1
         if not env._did_see_sim_exception:
             self._mujoco.mj_forward(env.model, env.data)

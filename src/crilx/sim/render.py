@@ -42,10 +42,14 @@ def _preferred() -> list[str]:
 
 
 # Preselect (without probing) at import, so that `import mujoco` anywhere after importing crilx.sim loads
-# the backend crilx will use; `ensure_backend` then probes it.
+# the backend crilx will use; `ensure_backend` then probes it. A preselection inherited from a parent process
+# is a guess, not the user's choice: it stays free to fall back.
+_PRESELECTED = "CRILX_GL_PRESELECTED"
 _USER_CHOICE = os.environ.get("MUJOCO_GL")
+if _USER_CHOICE is not None and os.environ.get(_PRESELECTED) == _USER_CHOICE:
+    _USER_CHOICE = None
 if _USER_CHOICE is None and "mujoco" not in sys.modules:
-    os.environ["MUJOCO_GL"] = os.environ["PYOPENGL_PLATFORM"] = _preferred()[0]
+    os.environ["MUJOCO_GL"] = os.environ["PYOPENGL_PLATFORM"] = os.environ[_PRESELECTED] = _preferred()[0]
 
 
 def ensure_backend() -> str:
@@ -53,10 +57,11 @@ def ensure_backend() -> str:
     global _CHOSEN
     if _CHOSEN is not None:
         return _CHOSEN
+    checked = os.environ.get("CRILX_GL_CHECKED")
+    if checked and os.environ.get("MUJOCO_GL") == checked:  # a parent process already probed it
+        _CHOSEN = checked
+        return checked
     wanted = _USER_CHOICE
-    if wanted and os.environ.get("CRILX_GL_CHECKED") == wanted:  # a parent process already probed it
-        _CHOSEN = wanted
-        return wanted
     for backend in [wanted] if wanted else _preferred():
         if _works(backend):
             if "mujoco" in sys.modules and os.environ.get("MUJOCO_GL") != backend:
