@@ -35,8 +35,9 @@ class DiscreteEnv:
 
     Only the last of a move's env steps goes through Meta-World's full `step`: the
     others run its physics alone (`_physics_step`), skipping the observation and reward
-    it would compute and throw away, which were two thirds of a move's cost. The state
-    they leave is the same to the bit, so the recorded data does not change.
+    it would compute and throw away (0.47 of the 0.64 ms an env step took, measured on
+    reach). The state they leave is the same to the bit, so the recorded data does not
+    change.
     """
 
     def __init__(self, task: str, settings: EnvSettings = EnvSettings(), render: bool = True) -> None:
