@@ -5,9 +5,10 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 SWEEP   ?= quick
 METHODS ?= cril,cril_vae,dgr,tdgr,finetune,rehearsal,joint
-SEEDS   ?= 0,1,2
+SEEDS   ?= 0,1,2,3,4
+OUT     ?= multirun
 
-.PHONY: help setup system-deps run test test-all smoke sweep paper-tables bench lint format clean
+.PHONY: help setup system-deps run test test-all smoke sweep record paper-tables bench lint format clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*##' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-14s %s\n", $$1, $$2}'
@@ -36,15 +37,18 @@ test: setup  ## the test suite (CPU, a few minutes)
 smoke: setup  ## every method on the smoke preset, two seeds, in parallel
 	$(BIN)/crilx +method=$(METHODS) preset=smoke seed=0,1 hydra/launcher=joblib -m
 
-sweep: setup  ## the quick reproduction: seven methods x three seeds, two runs at a time, one core each
+sweep: setup  ## the quick reproduction: seven methods x five seeds, two runs at a time, one core each (rerun resumes)
 	$(BIN)/crilx seed=$(SEEDS) +method=$(METHODS) preset=$(SWEEP) threads=1 eval.workers=1 progress=false \
-		hydra/launcher=joblib hydra.launcher.n_jobs=2 -m
+		out_root=$(OUT) hydra/launcher=joblib hydra.launcher.n_jobs=2 -m
 
-paper-tables: setup  ## report multirun/$(SWEEP) into experiments/$(SWEEP)/
-	$(BIN)/crilx-report multirun/$(SWEEP) --out experiments/$(SWEEP)
+record: setup  ## copy finished runs' results.json from $(OUT)/$(SWEEP) into the committed record experiments/$(SWEEP)/runs
+	$(BIN)/python -m crilx.report.record $(OUT)/$(SWEEP) experiments/$(SWEEP)/runs
+
+paper-tables: setup  ## rebuild experiments/$(SWEEP)/ (tables, figures) and the README's table from the committed record
+	$(BIN)/crilx-report experiments/$(SWEEP)/runs --out experiments/$(SWEEP) --readme README.md
 
 bench: setup  ## throughput figures on this machine -> bench.json
-	$(BIN)/python -m crilx.bench --sweep multirun/$(SWEEP)
+	$(BIN)/python -m crilx.bench --sweep $(OUT)/$(SWEEP)
 
 lint: setup  ## ruff
 	$(BIN)/ruff check src tests

@@ -19,6 +19,7 @@ TINY = [
     "progress=false",
     "threads=1",
     "eval.episodes=1",
+    "eval.final_episodes=1",
     "eval.workers=1",
     "train.steps=12",
     "train.curve_every=6",
@@ -26,8 +27,6 @@ TINY = [
     "budget.generator_batch=8",
     "budget.predictor_steps=3",
     "budget.predictor_batch=8",
-    "budget.video_steps=2",
-    "budget.video_batch=2",
     # a narrow CNN of the same shape: the loop, not the paper's capacity, is under test
     "policy.channels=[8,16,16,16]",
     "policy.hidden=[64,32]",

@@ -52,16 +52,46 @@ def continual_curve(rows: list[list[float]]) -> list[dict[str, Any]]:
     return curve
 
 
+EPISODES = 10  # closed-loop episodes per task after the last stage in the fixtures
+
+
+def rollouts(success_rows: list[list[float | None]]) -> list[dict[str, Any]]:
+    """Episodes behind each row of S: round(10 x rate) successes, the rest stop early, then hit the cap."""
+    out = []
+    for stage, row in enumerate(success_rows):
+        episodes = {}
+        for j, v in enumerate(row):
+            if v is None:
+                continue
+            k = round(EPISODES * v)
+            ends = ["success"] * k + ["stop"] * ((EPISODES - k) // 2)
+            ends += ["cap"] * (EPISODES - len(ends))
+            episodes[str(j)] = {"end": ends, "length": [20 if e == "success" else 80 for e in ends]}
+        out.append({"stage": stage, "episodes": episodes})
+    return out
+
+
+def spent(method: str, seed: int, stages: int) -> dict[str, Any]:
+    gen = {"generator": {"updates": 200 * (stages - 1), "samples": 6400 * (stages - 1), "seconds": 1.0}}
+    return {"policy_updates": 400 * len(TASKS), "policy_samples": 12800 * len(TASKS),
+            "models": gen if method in ("cril", "dgr", "tdgr") else {}, "replay_frames": 0,
+            "replay_frames_per_task_mean": 900.0 if method != "finetune" else 0.0,
+            "wall_seconds": 60.0 * seed, "stages": []}
+
+
 def results(method: str, seed: int, rows: list[list[float]], *, success: bool = True, **extra: Any) -> dict[str, Any]:
     n = len(TASKS)
     acc = lower_triangular(rows, n)
+    s_rows = [[None if v is None else v / 2 for v in r] for r in acc]
     data: dict[str, Any] = {
         "method": method,
         "seed": seed,
         "sweep": "fixture",
         "tasks": TASKS,
         "accuracy": acc,
-        "success": [[None if v is None else v / 2 for v in r] for r in acc] if success else None,
+        "success": s_rows if success else None,
+        "rollouts": rollouts(s_rows) if success else [],
+        "spent": spent(method, seed, len(rows)),
         "expert_success": EXPERT,
         "curve": continual_curve(rows),
         "task_boundaries": [t * STEPS_PER_TASK for t in range(n)],
@@ -83,7 +113,7 @@ def joint_results(seed: int = 1) -> dict[str, Any]:
     ]
     return results(
         "joint", seed, [JOINT], offline=True, status="complete", accuracy=[JOINT], success=[[v / 2 for v in JOINT]],
-        curve=curve, task_boundaries=[0],
+        curve=curve, task_boundaries=[0], rollouts=rollouts([[v / 2 for v in JOINT]]),
     )  # fmt: skip
 
 

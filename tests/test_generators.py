@@ -103,8 +103,10 @@ def test_vae_learns_task_conditional_colours():
 
 def test_wgangp_learns_task_conditional_colours():
     frames, tasks = _two_colours()
-    gen = _build("wgangp", lr=5e-3, n_critic=1)  # a high lr: a short CPU-sized run must move the output far
-    gen.fit(frames, tasks, steps=60, batch_size=8)
+    # 150 steps: past the regime where the outcome hangs on floating-point details (60 steps at lr 5e-3
+    # separated the colours on AVX2 and not on AVX-512/AMX); here the gaps are about 3x the threshold on both
+    gen = _build("wgangp", lr=2e-3, n_critic=1)
+    gen.fit(frames, tasks, steps=150, batch_size=8)
     red, blue = gen.sample(16, 0).reshape(-1, 3).mean(0), gen.sample(16, 1).reshape(-1, 3).mean(0)
     assert red[0] - blue[0] > 50 and blue[2] - red[2] > 50, (red, blue)
 

@@ -18,16 +18,19 @@ SCHEMA = {
 
 def test_finetune_forgets_task_one_and_rehearsal_does_not(tmp_path):
     budget = ["train.steps=100", "train.batch_size=32", "train.lr=3e-3", "data.train_episodes=10",
-              "data.heldout_episodes=4", "eval.episodes=0", "train.curve_every=50", "policy.augment.erasing_p=0",
+              "data.heldout_episodes=4", "eval.episodes=0", "eval.final_episodes=0", "train.curve_every=50", "policy.augment.erasing_p=0",
               "policy.augment.blur_p=0"]
     ft = run_tiny(tmp_path / "ft", "finetune", *budget)
     rh = run_tiny(tmp_path / "rh", "rehearsal", *budget)
     ft_before, ft_after = ft["accuracy"][0][0], ft["accuracy"][1][0]
     rh_before, rh_after = rh["accuracy"][0][0], rh["accuracy"][1][0]
+    # margins far from what floating-point differences between CPUs move (measured on AVX2 and AVX-512/AMX:
+    # task 1 at 1.0 first; finetune 0.0-0.03 after task 2, rehearsal 0.94-0.97; task 2 at 0.8-1.0 for both)
     assert ft_before > 0.8 and rh_before > 0.8, "task 1 should be learned first"
-    assert ft_after < ft_before - 0.3, f"finetune should forget task 1: {ft_before:.2f} -> {ft_after:.2f}"
-    assert rh_after > rh_before - 0.1, f"rehearsal should keep task 1: {rh_before:.2f} -> {rh_after:.2f}"
-    assert rh["accuracy"][1][1] > 0.8 and ft["accuracy"][1][1] > 0.8
+    assert ft_after < ft_before - 0.5, f"finetune should forget task 1: {ft_before:.2f} -> {ft_after:.2f}"
+    assert rh_after > 0.7, f"rehearsal should keep task 1: {rh_before:.2f} -> {rh_after:.2f}"
+    assert rh_after > ft_after + 0.5, f"rehearsal should keep task 1 far better: {rh_after:.2f} vs {ft_after:.2f}"
+    assert rh["accuracy"][1][1] > 0.6 and ft["accuracy"][1][1] > 0.6, "task 2 should be learned by both"
 
 
 def test_results_json_follows_its_schema(tmp_path):

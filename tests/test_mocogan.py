@@ -172,10 +172,15 @@ def test_non_finite_training_raises_divergence_error(trajs: Trajectories) -> Non
         model.fit(trajs, steps=4, batch_size=2)
 
 
-def test_memory_counts_the_generator_only() -> None:
+def test_memory_counts_what_is_kept_between_tasks() -> None:
+    """The one rule for every generator: generator, its EMA copy and the critics (as the WGAN-GP counts)."""
     model = build()
-    gen = sum(t.numel() * 4 for t in [*model.generator.parameters(), *model.generator.buffers()])
-    gen -= sum(4 for n, _ in model.generator.named_buffers() if n.endswith("num_batches_tracked"))
-    gen += sum(8 for n, _ in model.generator.named_buffers() if n.endswith("num_batches_tracked"))
-    assert model.memory_bytes() == gen
-    assert model.memory_bytes() > 0
+
+    def size(m: torch.nn.Module) -> int:
+        n = sum(t.numel() * 4 for t in [*m.parameters(), *m.buffers()])
+        n -= sum(4 for name, _ in m.named_buffers() if name.endswith("num_batches_tracked"))
+        return n + sum(8 for name, _ in m.named_buffers() if name.endswith("num_batches_tracked"))
+
+    gen = size(model.generator)
+    assert model.memory_bytes() == 2 * gen + size(model.image_critic) + size(model.video_critic)
+    assert gen > 0

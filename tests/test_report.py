@@ -8,7 +8,7 @@ from crilx.cli.report import main
 from crilx.report import NoResultsError, build_report
 from crilx.report.build import assemble
 from crilx.report.collect import ResultsError, collect, find_replay, load_run, order_methods
-from report_fixtures import ACCURACY, build_sweep, results, write_replay, write_run
+from report_fixtures import ACCURACY, build_sweep, joint_results, results, write_replay, write_run
 
 EXPECTED_FILES = {
     "table1.md",
@@ -24,6 +24,9 @@ EXPECTED_FILES = {
     "replay.png",
     "summary.json",
     "README.md",
+    "headline.md",
+    "budget.md",
+    "end_reasons.md",
 }
 
 
@@ -281,3 +284,50 @@ def test_results_path_is_not_a_directory(tmp_path):
     path.write_text("x")
     with pytest.raises(NoResultsError):
         assemble(path)
+
+
+def test_headline_leads_with_success_and_accuracy_against_rehearsal(report):
+    _, out, _ = report
+    text = (out / "headline.md").read_text()
+    rows = {line.split("|")[1].strip(): [c.strip() for c in line.split("|")[2:-1]]
+            for line in text.splitlines() if line.startswith("| ") and not line.startswith("| method")}
+    # cril's final success rows: seed 1 (0.7+0.8+0.9)/2/3 -> 4+4+4 of 10 (round half to even); seed 2
+    # (0.7, 0.7, 0.8)/2 -> 4+4+4 of 10: 24 of 60 pooled
+    assert rows["cril"][1].startswith("0.400 [")
+    assert rows["rehearsal"][2].startswith("1.00 [")
+    assert rows["joint"][0] == "1" and list(rows)[-1] == "joint"  # the offline model comes last
+    assert "Wilson" in text and "resampling seeds" in text
+
+
+def test_success_table_prints_wilson_intervals(report):
+    _, out, _ = report
+    text = (out / "success.md").read_text()
+    assert "Wilson 95% intervals" in text
+    # finetune task 1: seed 1 0.1/2 -> 0 of 10 ... seed 2 0.0 -> 0 of 10: 0 of 20, Wilson [0.00, 0.16]
+    line = next(ln for ln in text.split("Wilson 95% intervals")[1].splitlines() if ln.startswith("| finetune"))
+    assert "0.000 [0.00, 0.16]" in line
+
+
+def test_end_reasons_and_budget_tables(report):
+    _, out, _ = report
+    ends = (out / "end_reasons.md").read_text()
+    assert "success / a stop before success / the step cap" in ends
+    line = next(ln for ln in ends.splitlines() if ln.startswith("| rehearsal"))
+    assert "0.40 / 0.30 / 0.30 (" in line  # task 1: 4 + 4 successes of 20, then 3 + 3 stops
+    budget = (out / "budget.md").read_text()
+    line = next(ln for ln in budget.splitlines() if ln.startswith("| joint"))
+    assert "1,200" in line  # the offline model's policy updates, as every sequential method's
+
+
+def test_an_ideal_near_zero_prints_a_dash_and_says_why(tmp_path):
+    sweep = build_sweep(tmp_path / "s")
+    joint = joint_results()
+    joint["success"] = [[0.033, 0.5, 0.4]]
+    write_run(sweep, joint)
+    out = tmp_path / "out"
+    build_report(sweep, out)
+    text = (out / "table1.md").read_text()
+    assert "α_ideal below 0.3 for reach-v3 (0.03)" in text
+    rows = table_rows(text, "Closed-loop success rate")
+    assert rows["rehearsal"][1] == "—" and rows["rehearsal"][3] == "—"  # Ω_base and Ω_all
+    assert rows["rehearsal"][2] != "—"  # Ω_new needs no ideal

@@ -58,17 +58,15 @@ class BudgetSchema:
     generator_batch: int = 32
     predictor_steps: int = 1000
     predictor_batch: int = 64
-    video_steps: int = 1000
-    video_batch: int = 8
     video_clip: int = 16
     gan_width: int = 64
     predictor_width: int = 64
-    video_width: int = 64
 
 
 @dataclass
 class EvalSchema:
     episodes: int = 10
+    final_episodes: int = 30
     workers: int = 2
     seed: int = 1000
     gifs: bool = True
@@ -151,7 +149,7 @@ def validate(cfg: DictConfig) -> None:
             raise ConfigError("device=cuda but no CUDA device is available; allowed here: auto, cpu")
     for key in ("data.train_episodes", "train.steps", "train.batch_size", "train.lr", "train.curve_every"):
         _positive(cfg, key)
-    for key in ("data.heldout_episodes", "eval.episodes", "threads", "data.workers", "eval.workers",
+    for key in ("data.heldout_episodes", "eval.episodes", "eval.final_episodes", "threads", "data.workers", "eval.workers",
                 "data.env.settle_steps", "data.env.msaa_samples") + tuple(
         f"budget.{k}" for k in cfg.budget
     ):

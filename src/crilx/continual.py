@@ -50,15 +50,23 @@ class RunState:
     timings: dict[str, float] = field(default_factory=dict)
     stage_timings: list[dict[str, float]] = field(default_factory=list)
     replay_stats: list[dict[str, Any]] = field(default_factory=list)
+    spent: list[dict[str, Any]] = field(default_factory=list)  # per stage: what every trainable part consumed
+    rollouts: list[dict[str, Any]] = field(default_factory=list)  # per stage: every episode's end and length
     global_step: int = 0
     stages_done: int = 0
 
 
 @dataclass
 class Budget:
+    """Policy updates per task: an offline stage over k tasks gets k times as many, so that the offline model
+    makes as many updates as a sequential method makes over the whole sequence."""
+
     steps: int
     batch_size: int
     curve_every: int
+
+    def stage_steps(self, stage: Stage) -> int:
+        return self.steps * len(stage.tasks)
 
 
 @dataclass
@@ -126,22 +134,28 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
         mixed = Trajectories.concat([real, replay])
 
         state.task_boundaries.append(state.global_step)
-        curve_point = _curve_recorder(parts, state, stage)
+        steps = parts.budget.stage_steps(stage)
+        curve_point = _curve_recorder(parts, state, stage, steps)
         with clock("policy_train"):
             fit = parts.trainer.fit(
-                mixed, parts.budget.steps, parts.budget.batch_size, on_step=curve_point,
+                mixed, steps, parts.budget.batch_size, on_step=curve_point,
                 progress=parts.progress, desc=f"policy {_label(parts, stage)}",
             )
-        state.global_step += parts.budget.steps
+        state.global_step += steps
         with clock("replay_update"):
-            parts.strategy.after_task(ctx, real, replay)
+            models = parts.strategy.after_task(ctx, real, replay) or {}
+        state.spent.append(_spent(stage, steps, parts.budget.batch_size, fit, replay, models))
         with clock("eval_accuracy"):
             row = parts.evaluator.accuracy_row(parts.trainer.policy, stage.learned, n)
         with clock("eval_success"):
-            srow = parts.evaluator.success_row(parts.trainer.policy, stage.learned, n, parts.run_dir, stage.index)
+            ev = parts.evaluator.success_row(parts.trainer.policy, stage.learned, n, parts.run_dir, stage.index,
+                                             final=stage.index == len(stages) - 1)
         state.accuracy.append(row)
-        if srow is not None:
+        srow = None
+        if ev is not None:
+            srow = ev.row
             state.success = (state.success or []) + [srow]
+            state.rollouts.append({"stage": stage.index, "episodes": ev.episodes})
         for k, v in stage_t.items():
             state.timings[k] = state.timings.get(k, 0.0) + v
         state.stage_timings.append(stage_t)
@@ -158,8 +172,8 @@ def _label(parts: LoopParts, stage: Stage) -> str:
     return names[0] if len(names) == 1 else f"{len(names)} tasks"
 
 
-def _curve_recorder(parts: LoopParts, state: RunState, stage: Stage) -> Callable[[int, float], None]:
-    every, last = parts.budget.curve_every, parts.budget.steps - 1
+def _curve_recorder(parts: LoopParts, state: RunState, stage: Stage, steps: int) -> Callable[[int, float], None]:
+    every, last = parts.budget.curve_every, steps - 1
     n = len(parts.task_names)
 
     def record(step: int, loss: float) -> None:
@@ -183,3 +197,13 @@ def _replay_stats(stage: int, real: Trajectories, replay: Trajectories) -> dict[
     return {"stage": stage, "real_actions": hist(real), "replay_actions": hist(replay),
             "replay_episodes": replay.num_episodes, "replay_frames": replay.num_frames,
             "replay_mean_len": float(replay.lengths.mean()) if replay.num_episodes else None}
+
+
+def _spent(stage: Stage, steps: int, batch: int, fit: dict[str, Any], replay: Trajectories,
+           models: dict[str, dict[str, Any]]) -> dict[str, Any]:
+    """What this stage consumed, so parity between methods can be read off results.json."""
+    per_task = {str(int(t)): int(np.sum(replay.lengths[replay.task == t])) for t in np.unique(replay.task)}
+    eps = {str(int(t)): int(np.sum(replay.task == t)) for t in np.unique(replay.task)}
+    return {"stage": stage.index, "policy_updates": steps, "policy_samples": steps * batch,
+            "policy_seconds": float(fit.get("seconds", 0.0)),
+            "replay_frames_per_task": per_task, "replay_episodes_per_task": eps, "models": models}

@@ -13,7 +13,9 @@ alpha_ideal, the offline (joint) model's score, is either
 - a scalar: the offline model's mean over tasks; every entry is divided by it, or
 - a per-task vector: Omega_base uses R[i][1] / alpha_1 and Omega_all uses
   mean_{j<=i} R[i][j] / alpha_j, so each task is measured against its own ceiling.
-If an ideal that a metric needs is None or not positive, that metric is None.
+If an ideal that a metric needs is None or below `min_ideal`, that metric is None: dividing by
+a figure near zero makes a ratio of noise (one success in 30 episodes as the ideal turns one
+lucky episode into an Omega of 3). The report uses MIN_IDEAL and says so in a footnote.
 """
 
 from __future__ import annotations
@@ -26,6 +28,8 @@ import numpy as np
 
 Matrix = Sequence[Sequence[float | None]] | np.ndarray
 Ideal = float | Sequence[float | None] | np.ndarray | None
+
+MIN_IDEAL = 0.3  # an alpha_ideal below this cannot normalise (its relative standard error at 30 episodes > 0.28)
 
 
 def as_matrix(R: Matrix) -> np.ndarray:
@@ -48,13 +52,13 @@ def as_matrix(R: Matrix) -> np.ndarray:
     return arr[:keep]
 
 
-def omega_base(R: Matrix, alpha_ideal: Ideal) -> float | None:
+def omega_base(R: Matrix, alpha_ideal: Ideal, min_ideal: float = 0.0) -> float | None:
     """How well the first task is retained while later tasks are learned, relative to the ideal."""
     arr = as_matrix(R)
     n = arr.shape[0]
     if n < 2:
         return None
-    ideal = _ideal_vector(alpha_ideal, n)
+    ideal = _ideal_vector(alpha_ideal, n, min_ideal)
     if ideal is None or math.isnan(ideal[0]):
         return None
     return _mean(arr[i, 0] / ideal[0] for i in range(1, n))
@@ -69,13 +73,13 @@ def omega_new(R: Matrix) -> float | None:
     return _mean(arr[i, i] for i in range(1, n) if i < arr.shape[1])
 
 
-def omega_all(R: Matrix, alpha_ideal: Ideal) -> float | None:
+def omega_all(R: Matrix, alpha_ideal: Ideal, min_ideal: float = 0.0) -> float | None:
     """Overall retention: the mean over learned tasks after each task, relative to the ideal."""
     arr = as_matrix(R)
     n = arr.shape[0]
     if n < 2:
         return None
-    ideal = _ideal_vector(alpha_ideal, n)
+    ideal = _ideal_vector(alpha_ideal, n, min_ideal)
     if ideal is None:
         return None
     terms: list[float | None] = []
@@ -120,14 +124,14 @@ def forgetting(R: Matrix) -> list[float | None]:
     return out
 
 
-def summarize(R: Matrix, alpha_ideal: Ideal) -> dict[str, Any]:
+def summarize(R: Matrix, alpha_ideal: Ideal, min_ideal: float = 0.0) -> dict[str, Any]:
     """Every metric of one run, JSON-ready (floats or None, never NaN)."""
     arr = as_matrix(R)
     f = forgetting(arr)
     return {
-        "omega_base": omega_base(arr, alpha_ideal),
+        "omega_base": omega_base(arr, alpha_ideal, min_ideal),
         "omega_new": omega_new(arr),
-        "omega_all": omega_all(arr, alpha_ideal),
+        "omega_all": omega_all(arr, alpha_ideal, min_ideal),
         "final_average": final_average(arr),
         "bwt": bwt(arr),
         "forgetting": f,
@@ -136,8 +140,9 @@ def summarize(R: Matrix, alpha_ideal: Ideal) -> dict[str, Any]:
     }
 
 
-def _ideal_vector(alpha_ideal: Ideal, n: int) -> np.ndarray | None:
-    """Per-task ideal for the first n tasks, NaN where it cannot normalise; None if there is none."""
+def _ideal_vector(alpha_ideal: Ideal, n: int, min_ideal: float = 0.0) -> np.ndarray | None:
+    """Per-task ideal for the first n tasks, NaN where it cannot normalise (not positive, or below
+    `min_ideal`); None if there is none."""
     if alpha_ideal is None:
         return None
     if np.ndim(alpha_ideal) == 0:
@@ -147,7 +152,7 @@ def _ideal_vector(alpha_ideal: Ideal, n: int) -> np.ndarray | None:
         if len(given) < n:
             raise ValueError(f"alpha_ideal has {len(given)} entries for {n} tasks")
         values = np.array(given[:n], dtype=float)
-    values[~(values > 0)] = np.nan
+    values[~((values > 0) & (values >= min_ideal))] = np.nan
     return values
 
 

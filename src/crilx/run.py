@@ -130,7 +130,8 @@ def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
 
     logger = build_logger(cfg, run_dir, resume_id=resume_id)
     evaluator = Evaluator(
-        stream, tasks, device, episodes=cfg.eval.episodes, eval_seed=cfg.eval.seed,
+        stream, tasks, device, episodes=cfg.eval.episodes, final_episodes=cfg.eval.final_episodes,
+        eval_seed=cfg.eval.seed,
         make_env=lambda t: source.make_env(cfg, t), make_expert=source.make_expert, step_cap=source.step_cap,
         gifs=cfg.eval.gifs, cache_dir=Path(cfg.data.root), workers=cfg.eval.workers,
         worker_spec=WorkerSpec(cfg.policy.name, policy_kwargs,
@@ -154,6 +155,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
             "tasks": tasks, "offline": bool(strategy.offline), "status": status,
             "accuracy": st.accuracy, "success": st.success, "expert_success": evaluator.expert_success,
             "curve": st.curve, "task_boundaries": st.task_boundaries, "replay_stats": st.replay_stats,
+            "spent": _spent_totals(st.spent, prior_seconds + time.perf_counter() - started), "rollouts": st.rollouts,
             "timings": {**st.timings, "data_load": data_seconds, "total": elapsed, "stages": st.stage_timings},
             "memory_bytes": kept,
             "memory": {"replay_bytes": kept, "policy_bytes": num_bytes(policy)},
@@ -182,6 +184,30 @@ def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     finally:
         evaluator.close()
         logger.finish()
+
+
+def _spent_totals(stages: list[dict[str, Any]], seconds: float) -> dict[str, Any]:
+    """Totals over the stages of what every trainable part consumed, beside the per-stage records."""
+    models: dict[str, dict[str, float]] = {}
+    for st in stages:
+        for name, used in st["models"].items():
+            tot = models.setdefault(name, {"updates": 0, "samples": 0, "seconds": 0.0})
+            for k in tot:
+                tot[k] += used.get(k, 0)
+    frames: dict[str, list[int]] = {}
+    for st in stages:
+        for t, f in st["replay_frames_per_task"].items():
+            frames.setdefault(t, []).append(f)
+    return {
+        "policy_updates": sum(st["policy_updates"] for st in stages),
+        "policy_samples": sum(st["policy_samples"] for st in stages),
+        "models": models,
+        "replay_frames": sum(sum(st["replay_frames_per_task"].values()) for st in stages),
+        "replay_frames_per_task_mean": (float(np.mean([f for fs in frames.values() for f in fs]))
+                                        if frames else 0.0),
+        "wall_seconds": seconds,
+        "stages": stages,
+    }
 
 
 def _mean_last(m: list[list[float | None]] | None) -> float | None:

@@ -8,6 +8,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from crilx.io import atomic_write_text
 from crilx.report import DEFAULT_IDEAL_FALLBACK, NoResultsError, build_report
 
 PROG = "crilx-report"
@@ -25,7 +26,28 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
         metavar="METHOD",
         help="method whose last row stands in for alpha_ideal when no offline run exists (default: %(default)s)",
     )
+    p.add_argument(
+        "--readme",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="also replace the block between '<!-- results:NAME -->' and '<!-- /results:NAME -->' in FILE "
+        "(NAME: the --out folder's name) with the report's headline table",
+    )
     return p.parse_args(argv)
+
+
+def update_readme(readme: Path, out: Path) -> None:
+    """Put the report's headline table into the README block named after the report folder."""
+    name = out.resolve().name
+    start, end = f"<!-- results:{name} -->", f"<!-- /results:{name} -->"
+    text = readme.read_text()
+    if start not in text or end not in text:
+        raise ValueError(f"{readme} has no block {start} ... {end}")
+    body = (out / "headline.md").read_text().split("\n", 2)[2].strip()
+    head, rest = text.split(start, 1)
+    _, tail = rest.split(end, 1)
+    atomic_write_text(readme, f"{head}{start}\n{body}\n{end}{tail}")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -44,6 +66,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         logger.removeHandler(handler)
         logger.propagate = True
     print(f"wrote {len(summary.files)} files to {summary.out} ({summary.runs} runs, {len(summary.methods)} methods)")
+    if args.readme is not None:
+        try:
+            update_readme(args.readme, summary.out)
+        except (OSError, ValueError) as e:
+            print(f"{PROG}: error: {e}", file=sys.stderr)
+            return 1
+        print(f"updated the results block of {args.readme}")
     for line in summary.ideal_lines:
         print(line)
     if summary.missing:

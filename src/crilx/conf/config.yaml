@@ -39,20 +39,21 @@ train:
   lr: 1.0e-3
   curve_every: 100      # held-out accuracy on all learned tasks every K steps (forgetting curve)
 
-budget:                 # generative-replay budgets; the preset sets them, components read them
+# Generative-replay budgets; the preset sets them, components read them. One rule for every generator, frame or
+# video: a step is one critic (or, for a VAE, one optimiser) update on `generator_batch` real frames, at base width
+# `gan_width`; a video generator's clips of `video_clip` frames count towards that batch (32 frames = 2 clips of 16).
+budget:
   generator_steps: 1000
   generator_batch: 32
   predictor_steps: 1000
   predictor_batch: 64
-  video_steps: 1000
-  video_batch: 8
   video_clip: 16        # frames per clip the video critic sees (>= 13)
   gan_width: 64         # base channels of the image generators and critics (the paper's 64)
   predictor_width: 64
-  video_width: 64
 
 eval:
-  episodes: 10          # closed-loop rollouts per learned task after each task; 0 turns them off
+  episodes: 10          # closed-loop rollouts per learned task after each intermediate task; 0 turns them off
+  final_episodes: 30    # after the last task: the figures the report leads with (30: a standard error <= 0.09)
   workers: 2
   seed: 1000            # evaluation resets are drawn apart from the demonstrations'
   gifs: true

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -17,6 +18,14 @@ from crilx.stream import TaskStream
 from crilx.trajectories import Trajectories
 
 
+@dataclass(frozen=True)
+class SuccessRow:
+    """A row of S and the episodes behind it: per task (by index) each episode's end reason and length."""
+
+    row: list[float | None]
+    episodes: dict[str, dict[str, list]]
+
+
 class Evaluator:
     """Evaluation may read every task (the protocol restricts training, not testing)."""
 
@@ -26,6 +35,7 @@ class Evaluator:
         task_names: list[str],
         device: torch.device,
         episodes: int = 0,
+        final_episodes: int | None = None,
         eval_seed: int = 1000,
         make_env: Callable[[str], Any | None] | None = None,
         make_expert: Callable[[str], Any | None] | None = None,
@@ -41,7 +51,8 @@ class Evaluator:
         self.stream = stream
         self.task_names = task_names
         self.device = device
-        self.episodes = episodes
+        self.episodes = episodes  # rollouts per learned task after an intermediate stage
+        self.final_episodes = episodes if final_episodes is None else final_episodes  # after the last stage
         self.eval_seed = eval_seed
         self.make_env = make_env
         self.make_expert = make_expert
@@ -73,36 +84,44 @@ class Evaluator:
     # -- S ------------------------------------------------------------------
     @property
     def has_simulator(self) -> bool:
-        return self.episodes > 0 and self.make_env is not None and self._env(0) is not None
+        return max(self.episodes, self.final_episodes) > 0 and self.make_env is not None and self._env(0) is not None
 
     def _env(self, task: int) -> Any | None:
         if task not in self._envs:
             self._envs[task] = self.make_env(self.task_names[task]) if self.make_env else None
         return self._envs[task]
 
-    def _job(self, task: int) -> RolloutJob:
+    def _job(self, task: int, episodes: int) -> RolloutJob:
         name = self.task_names[task]
         cap = self.step_cap(name) if self.step_cap else 100
-        return RolloutJob(name, eval_seeds(self.eval_seed, name, self.episodes), cap)
+        return RolloutJob(name, eval_seeds(self.eval_seed, name, episodes), cap)
 
     def success_row(
-        self, policy: torch.nn.Module, learned: list[int], n: int, run_dir: Path, stage: int
-    ) -> list[float | None] | None:
-        if not self.has_simulator:
+        self, policy: torch.nn.Module, learned: list[int], n: int, run_dir: Path, stage: int, final: bool = False
+    ) -> SuccessRow | None:
+        """Closed-loop success of every learned task; `final` (after the last stage) uses `final_episodes`.
+
+        The evaluation resets of a smaller count are the first ones of a larger count, so an intermediate
+        row and the final row share their first episodes."""
+        count = self.final_episodes if final else self.episodes
+        if count == 0 or not self.has_simulator:
             return None
         row: list[float | None] = [None] * n
-        jobs = [self._job(j) for j in learned]
+        detail: dict[str, dict[str, list]] = {}
+        jobs = [self._job(j, count) for j in learned]
         results = self._rollouts(policy, learned, jobs)
         for j, job, episodes in zip(learned, jobs, results):
             row[j] = float(np.mean([e.success for e in episodes]))
+            detail[str(j)] = {"end": [e.end for e in episodes], "length": [e.length for e in episodes]}
             if self.expert_success[j] is None and self.make_expert is not None:
                 expert = self.make_expert(job.task)
                 if expert is not None:
-                    self.expert_success[j] = expert_ceiling(self._env(j), expert, job, self.cache_dir)
+                    ceiling_job = self._job(j, max(self.episodes, self.final_episodes))  # the final resets
+                    self.expert_success[j] = expert_ceiling(self._env(j), expert, ceiling_job, self.cache_dir)
             if self.gifs:
                 path = save_gif(run_dir / "rollouts" / f"stage{stage + 1}_{job.task}.gif", episodes[0].frames)
                 self.media(f"rollouts/{job.task}", path)
-        return row
+        return SuccessRow(row, detail)
 
     def _rollouts(self, policy: torch.nn.Module, learned: list[int], jobs: list[RolloutJob]) -> list[list[Any]]:
         """In worker processes when `workers` > 1 (episodes split over them), else here, task by task."""

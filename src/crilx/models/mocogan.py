@@ -19,11 +19,16 @@ Choices, and why:
   repeating its last frame (the scene at rest after the stop action). The image critic sees one
   frame drawn uniformly from anywhere in the same demonstration, so whole trajectories, not only
   their first 16 steps, shape every frame. Lengths to generate are the caller's to choose.
-- Budget: one `fit` step is one critic update (both critics on one batch); the generator is
-  updated after every `n_critic`-th step, counted across calls, so `steps` compares directly
-  with the first-frame WGAN-GP's critic steps.
-- Sampling uses the generator's batch-norm running statistics (eval mode), so a generated
-  trajectory does not depend on what else is in the batch.
+- Budget, the framework's one rule for generators: one `fit` step is one critic update (both
+  critics), the generator is updated after every `n_critic`-th step, counted across calls, and
+  `batch_size` counts the real frames a step scores: max(1, batch_size // clip_len) clips, whose
+  frames are also the image critic's batch. 32 frames at clip 16 is 2 clips, so `steps` and
+  `batch_size` compare directly with the first-frame WGAN-GP's critic steps and batch.
+- Optimiser and sampling as the WGAN-GP: Adam betas (0, 0.9), and samples come from an
+  exponential moving average of the generator (decay warmed up over generator steps, batch-norm
+  statistics re-estimated after each fit), so no checkpoint has to be picked by hand.
+- Memory, as for every generator: what is kept between tasks to go on training, i.e. the
+  generator, its EMA copy and both critics.
 """
 
 from __future__ import annotations
@@ -64,9 +69,11 @@ class MoCoGANConfig:
     video_critic_base: int | None = None
     """width of the video critic (default: critic_base); its 3D gradient penalty dominates a step's cost"""
     lr: float = 2e-4
-    betas: tuple[float, float] = (0.5, 0.9)
+    betas: tuple[float, float] = (0.0, 0.9)
     gp_lambda: float = 10.0
     n_critic: int = 5
+    ema_decay: float = 0.999
+    """decay of the sampling copy of the generator; 0 samples from the live generator"""
     log_every: int = 100
     """steps between calls of `fit`'s `log`"""
     render_chunk: int = 512
@@ -146,6 +153,8 @@ class MoCoGAN:
             self.video_critic = VideoCritic(num_tasks, cfg.video_critic_base or cfg.critic_base)
         for m in self._modules():
             m.to(self.device)
+        self.generator_ema = copy.deepcopy(self.generator).requires_grad_(False).eval()
+        self._generator_steps = 0
         self.opt_g = torch.optim.Adam(self.generator.parameters(), lr=cfg.lr, betas=cfg.betas)
         critic_params = [*self.image_critic.parameters(), *self.video_critic.parameters()]
         self.opt_d = torch.optim.Adam(critic_params, lr=cfg.lr, betas=cfg.betas)
@@ -176,7 +185,7 @@ class MoCoGAN:
         bank = EpisodeBank(trajs, self.device)
         guard = DivergenceGuard(
             "mocogan",
-            self._modules(),
+            [*self._modules(), self.generator_ema],
             [self.opt_g, self.opt_d],
             snapshot_every=self.cfg.snapshot_every,
             max_retries=self.cfg.max_retries,
@@ -197,24 +206,29 @@ class MoCoGAN:
             if log is not None and (i + 1) % self.cfg.log_every == 0:
                 log({"step": self._step, **_means(window)})
                 window.clear()
+        self._recalibrate_ema(bank, batch_size)
         seconds = time.perf_counter() - t0
         return {
             "steps": steps,
             **_means(total),
             "seconds": seconds,
-            "clips_per_s": steps * batch_size / seconds if seconds > 0 else float("nan"),
+            "clips_per_s": steps * self._clips(batch_size) / seconds if seconds > 0 else float("nan"),
             "recoveries": len(guard.recoveries),
         }
 
+    def _clips(self, batch: int) -> int:
+        """Clips per step: `batch` counts frames, so a step scores as many real frames as a frame GAN's."""
+        return max(1, batch // self.cfg.clip_len)
+
     def _critic_step(self, bank: EpisodeBank, batch: int, guard: DivergenceGuard) -> dict[str, float]:
         rng, t = self._train_rng, self.cfg.clip_len
-        ep = bank.episodes(batch, rng)
+        ep = bank.episodes(self._clips(batch), rng)
         task = bank.task[ep]
-        real_clips, real_frames = bank.clips(ep, t, rng), bank.frames_at(ep, rng)
+        real_clips = bank.clips(ep, t, rng)
         with torch.no_grad():
             fake_clips = self.generator.clips(task, t, rng)
-        fake_frames = self._one_frame_each(fake_clips)
-        w_img, gp_img = self._critic_terms(self.image_critic, real_frames, fake_frames, task)
+        real_frames, fake_frames, frame_task = _frames_of(real_clips), _frames_of(fake_clips), task.repeat_interleave(t)
+        w_img, gp_img = self._critic_terms(self.image_critic, real_frames, fake_frames, frame_task)
         w_vid, gp_vid = self._critic_terms(self.video_critic, real_clips, fake_clips, task)
         loss = -(w_img + w_vid) + self.cfg.gp_lambda * (gp_img + gp_vid)
         if not guard.check(loss, self._step):
@@ -234,13 +248,14 @@ class MoCoGAN:
 
     def _generator_step(self, bank: EpisodeBank, batch: int, guard: DivergenceGuard) -> dict[str, float]:
         rng = self._train_rng
-        task = bank.task[bank.episodes(batch, rng)]
+        task = bank.task[bank.episodes(self._clips(batch), rng)]
         critics = [self.image_critic, self.video_critic]
         _requires_grad(critics, False)  # no critic gradients wasted on the generator's update
         try:
             fake_clips = self.generator.clips(task, self.cfg.clip_len, rng)
-            fake_frames = self._one_frame_each(fake_clips)
-            loss = -(self.image_critic(fake_frames, task).mean() + self.video_critic(fake_clips, task).mean())
+            frame_task = task.repeat_interleave(self.cfg.clip_len)
+            loss = -(self.image_critic(_frames_of(fake_clips), frame_task).mean()
+                     + self.video_critic(fake_clips, task).mean())
             if not guard.check(loss, self._step):
                 return {}
             self.opt_g.zero_grad(set_to_none=True)
@@ -248,14 +263,29 @@ class MoCoGAN:
             self.opt_g.step()
         finally:
             _requires_grad(critics, True)
+        self._update_ema()
         guard.step_done(self._step)
         return {"loss_generator": float(loss.detach())}
 
-    def _one_frame_each(self, clips: torch.Tensor) -> torch.Tensor:
-        """(B, 3, T, 64, 64) -> (B, 3, 64, 64): a random frame of each clip, the image critic's fakes."""
-        b, t = clips.shape[0], clips.shape[2]
-        pick = torch.randint(t, (b,), device=self.device, generator=self._train_rng)
-        return clips[torch.arange(b, device=self.device), :, pick]
+    def _update_ema(self) -> None:
+        self._generator_steps += 1
+        k = self._generator_steps
+        decay = min(self.cfg.ema_decay, (1 + k) / (10 + k))
+        ema, live = list(self.generator_ema.parameters()), list(self.generator.parameters())
+        torch._foreach_lerp_(ema, live, 1.0 - decay)
+
+    @torch.no_grad()
+    def _recalibrate_ema(self, bank: EpisodeBank, batch: int, passes: int = 8) -> None:
+        """Re-estimate the EMA generator's batch-norm statistics under its own averaged weights."""
+        bns = [m for m in self.generator_ema.modules() if isinstance(m, nn.modules.batchnorm._BatchNorm)]
+        for m in bns:
+            m.reset_running_stats()
+            m.momentum = None  # a plain average over the passes
+        self.generator_ema.train()
+        for _ in range(passes):
+            task = bank.task[bank.episodes(self._clips(batch), self._train_rng)]
+            self.generator_ema.clips(task, self.cfg.clip_len, self._train_rng)
+        self.generator_ema.eval()
 
     def _critic_terms(
         self, critic: nn.Module, real: torch.Tensor, fake: torch.Tensor, task: torch.Tensor
@@ -289,18 +319,19 @@ class MoCoGAN:
             raise ValueError(f"task_id must lie in [0, {self.num_tasks}), got {task_id}")
         if n == 0:
             return []
-        was_training = self.generator.training
-        self.generator.eval()
+        gen = self.generator_ema if self.cfg.ema_decay > 0 else self.generator
+        was_training = gen.training
+        gen.eval()
         try:
             task = torch.full((n,), task_id, dtype=torch.long, device=self.device)
-            z = self.generator.latents(task, int(lengths.max()), self._sample_rng)  # (n, L, D)
+            z = gen.latents(task, int(lengths.max()), self._sample_rng)  # (n, L, D)
             steps = torch.arange(z.shape[1], device=self.device)
             wanted = steps[None, :] < torch.as_tensor(lengths, device=self.device)[:, None]
             z = z[wanted]  # (sum(lengths), D), trajectory by trajectory
-            frames = [float_to_uint8(self.generator.render(c)) for c in z.split(self.cfg.render_chunk)]
+            frames = [float_to_uint8(gen.render(c)) for c in z.split(self.cfg.render_chunk)]
             flat = torch.cat(frames).cpu().numpy()
         finally:
-            self.generator.train(was_training)
+            gen.train(was_training)
         return [np.ascontiguousarray(a) for a in np.split(flat, np.cumsum(lengths)[:-1])]
 
     def sample(self, n: int, task_id: int) -> np.ndarray:
@@ -319,6 +350,8 @@ class MoCoGAN:
                 "config": asdict(self.cfg),
                 "num_tasks": self.num_tasks,
                 "generator": self.generator.state_dict(),
+                "generator_ema": self.generator_ema.state_dict(),
+                "generator_steps": self._generator_steps,
                 "image_critic": self.image_critic.state_dict(),
                 "video_critic": self.video_critic.state_dict(),
                 "opt_g": self.opt_g.state_dict(),
@@ -334,6 +367,8 @@ class MoCoGAN:
         if config != self.cfg or state["num_tasks"] != self.num_tasks:
             raise ValueError("state was saved by a MoCoGAN with other hyperparameters or task count")
         self.generator.load_state_dict(state["generator"])
+        self.generator_ema.load_state_dict(state["generator_ema"])
+        self._generator_steps = int(state["generator_steps"])
         self.image_critic.load_state_dict(state["image_critic"])
         self.video_critic.load_state_dict(state["video_critic"])
         self.opt_g.load_state_dict(state["opt_g"])
@@ -343,15 +378,18 @@ class MoCoGAN:
         self._step = int(state["step"])
 
     def memory_bytes(self) -> int:
-        """Bytes of the generator (motion GRU and frame generator, batch-norm statistics included).
-
-        Only the generator is needed to replay; the critics and optimiser states, kept here so that
-        training continues warm on the next task, could be dropped and rebuilt, so they are not counted.
-        """
-        return num_bytes(self.generator)
+        """Bytes kept between tasks, by the rule every generator follows: the generator, its EMA copy and the
+        critics (training continues warm on the next task); optimiser moments are not counted."""
+        return num_bytes(self.generator, self.generator_ema, self.image_critic, self.video_critic)
 
     def _modules(self) -> list[nn.Module]:
         return [self.generator, self.image_critic, self.video_critic]
+
+
+def _frames_of(clips: torch.Tensor) -> torch.Tensor:
+    """(B, 3, T, 64, 64) -> (B*T, 3, 64, 64), clip by clip: the image critic's batch."""
+    b, c, t, h, w = clips.shape
+    return clips.transpose(1, 2).reshape(b * t, c, h, w)
 
 
 def _requires_grad(modules: list[nn.Module], flag: bool) -> None:

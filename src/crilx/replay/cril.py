@@ -76,23 +76,24 @@ class CRIL:
         save_replay_diagnostics(ctx.diag_dir, replay, ctx.task_names)
         return replay
 
-    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> None:
+    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> dict[str, dict]:
         for task in ctx.tasks:
             self.caps[task] = int(real.of_task(task).lengths.max())
         if ctx.last:
-            return  # nothing is replayed after the last task; training now would only cost time
+            return {}  # nothing is replayed after the last task; training now would only cost time
         mixed = Trajectories.concat([real, replay])
-        self.generator.fit(mixed.first_frames(), mixed.task, self.gen_budget.steps, self.gen_budget.batch_size,
-                           progress=ctx.progress, log=ctx.log)
+        g = self.generator.fit(mixed.first_frames(), mixed.task, self.gen_budget.steps, self.gen_budget.batch_size,
+                               progress=ctx.progress, log=ctx.log)
         src, dst, actions = mixed.transitions()
         tasks = mixed.frame_task()[src]
-        self.predictor.fit(mixed.frames[src], actions, mixed.frames[dst], tasks, self.pred_budget.steps,
-                           self.pred_budget.batch_size, progress=ctx.progress, log=ctx.log)
+        p = self.predictor.fit(mixed.frames[src], actions, mixed.frames[dst], tasks, self.pred_budget.steps,
+                               self.pred_budget.batch_size, progress=ctx.progress, log=ctx.log)
         if ctx.heldout is not None:
             errors = {ctx.task_names[t]: self.predictor.open_loop_error(ctx.heldout(t)) for t in ctx.tasks}
             save_json(ctx.diag_dir, "predictor_open_loop.json", errors)
             for name, e in errors.items():
                 ctx.log({"event": "predictor_open_loop", "task": name, **_flat(e)})
+        return {"generator": self.gen_budget.spent(g), "predictor": self.pred_budget.spent(p)}
 
     def state_dict(self) -> dict[str, Any]:
         return {"generator": self.generator.state_dict(), "predictor": self.predictor.state_dict(),

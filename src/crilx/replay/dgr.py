@@ -1,9 +1,12 @@
 """dgr (original deep generative replay): independent states from a generator over all seen frames.
 
 Each replayed state is labelled by the previous policy and stands alone (an
-episode of one frame). As in the paper, DGR replays `sample_factor` (10) times
-more images than CRIL generates first frames: per earlier task,
-sample_factor x (demonstrations of the new task).
+episode of one frame). How many are replayed per earlier task follows the
+framework's parity rule by default: as many frames as a trajectory method
+replays, i.e. (demonstrations of the new task) x (mean length of that task's
+demonstrations). The paper instead generates 10 images per demonstration
+("10 times more samples" than first frames), a design choice of its own:
+`replay.sample_factor=10` asks for factor x (demonstrations of the new task).
 """
 
 from __future__ import annotations
@@ -27,13 +30,19 @@ class StateReplay:
     def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int, **_: Any) -> None:
         self.device = device
         self.generator, self.budget = build_generator(cfg, num_tasks, device, seed)
-        self.sample_factor = int(cfg.replay.get("sample_factor", 10))
-        self.learned: list[int] = []
+        factor = cfg.replay.get("sample_factor")
+        self.sample_factor = None if factor is None else int(factor)
+        self.mean_lengths: dict[int, float] = {}  # per learned task: its demonstrations' mean length
+
+    def images_for(self, task: int, new_episodes: int) -> int:
+        if self.sample_factor is not None:
+            return self.sample_factor * new_episodes
+        return max(1, int(round(new_episodes * self.mean_lengths[task])))
 
     def before_task(self, ctx: StageContext) -> Trajectories:
         parts = []
-        n = self.sample_factor * ctx.new_episodes
-        for task in self.learned:
+        for task in sorted(self.mean_lengths):
+            n = self.images_for(task, ctx.new_episodes)
             frames = self.generator.sample(n, task)
             actions = label_frames(ctx.policy, frames, self.device)
             parts.append(Trajectories(frames, actions, np.arange(1, n + 1, dtype=np.int64),
@@ -42,20 +51,22 @@ class StateReplay:
         save_replay_diagnostics(ctx.diag_dir, replay, ctx.task_names)
         return replay
 
-    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> None:
-        self.learned = sorted(set(self.learned) | set(ctx.tasks))
+    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> dict[str, dict]:
+        for task in ctx.tasks:
+            self.mean_lengths[task] = float(real.of_task(task).lengths.mean())
         if ctx.last:
-            return  # nothing is replayed after the last task
+            return {}  # nothing is replayed after the last task
         mixed = Trajectories.concat([real, replay])
-        self.generator.fit(mixed.frames, mixed.frame_task(), self.budget.steps, self.budget.batch_size,
-                           progress=ctx.progress, log=ctx.log)
+        g = self.generator.fit(mixed.frames, mixed.frame_task(), self.budget.steps, self.budget.batch_size,
+                               progress=ctx.progress, log=ctx.log)
+        return {"generator": self.budget.spent(g)}
 
     def state_dict(self) -> dict[str, Any]:
-        return {"generator": self.generator.state_dict(), "learned": list(self.learned)}
+        return {"generator": self.generator.state_dict(), "mean_lengths": dict(self.mean_lengths)}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.generator.load_state_dict(state["generator"])
-        self.learned = [int(t) for t in state["learned"]]
+        self.mean_lengths = {int(t): float(v) for t, v in state["mean_lengths"].items()}
 
     def memory_bytes(self) -> int:
         return int(self.generator.memory_bytes())

@@ -19,8 +19,8 @@ class NoReplay:
     def before_task(self, ctx: StageContext) -> Trajectories:
         return Trajectories.empty()
 
-    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> None:
-        pass
+    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> dict[str, dict]:
+        return {}
 
     def state_dict(self) -> dict[str, Any]:
         return {}

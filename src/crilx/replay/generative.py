@@ -21,6 +21,11 @@ class FitBudget:
     steps: int
     batch_size: int
 
+    def spent(self, summary: dict) -> dict[str, float]:
+        """What one fit consumed: updates (critic steps for a GAN), real samples scored, wall seconds."""
+        return {"updates": self.steps, "samples": self.steps * self.batch_size,
+                "seconds": float(summary.get("seconds", 0.0))}
+
 
 def build_model(registry, node: DictConfig | None, group: str, **kwargs: Any) -> tuple[Any, FitBudget]:
     """A component from its config node: `name` picks it, `steps`/`batch_size` are its training budget."""

@@ -23,8 +23,9 @@ class RealBuffer:
     def before_task(self, ctx: StageContext) -> Trajectories:
         return self.buffer
 
-    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> None:
+    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> dict[str, dict]:
         self.buffer = Trajectories.concat([self.buffer, _copy(real)])
+        return {}
 
     def state_dict(self) -> dict[str, Any]:
         b = self.buffer

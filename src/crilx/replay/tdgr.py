@@ -40,13 +40,14 @@ class TrajectoryReplay:
         save_replay_diagnostics(ctx.diag_dir, replay, ctx.task_names)
         return replay
 
-    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> None:
+    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> dict[str, dict]:
         for task in ctx.tasks:
             self.lengths[task] = real.of_task(task).lengths.tolist()
         if ctx.last:
-            return  # nothing is replayed after the last task
-        self.generator.fit(Trajectories.concat([real, replay]), self.budget.steps, self.budget.batch_size,
-                           progress=ctx.progress, log=ctx.log)
+            return {}  # nothing is replayed after the last task
+        g = self.generator.fit(Trajectories.concat([real, replay]), self.budget.steps, self.budget.batch_size,
+                               progress=ctx.progress, log=ctx.log)
+        return {"generator": self.budget.spent(g)}
 
     def state_dict(self) -> dict[str, Any]:
         return {"generator": self.generator.state_dict(), "lengths": dict(self.lengths),

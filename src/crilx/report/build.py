@@ -20,7 +20,8 @@ from typing import Any
 
 from crilx import metrics
 from crilx.io import atomic_write_json, atomic_write_text
-from crilx.report import figures, tables
+from crilx.metrics import MIN_IDEAL
+from crilx.report import figures, readouts, tables
 from crilx.report.collect import Collection, Row, Run, collect, find_replay, group_by_method
 
 log = logging.getLogger(__name__)
@@ -140,11 +141,34 @@ def assemble(run_dir: Path, ideal_fallback: str = DEFAULT_IDEAL_FALLBACK) -> Rep
 
 
 def _write_tables(out: Path, data: ReportData) -> list[Path]:
-    written = _write_table1(out, data.table1, data.ideals)
+    written = _write_table1(out, data.table1, data.ideals, data.tasks)
     for metric, table in data.final.items():
         if table is not None:
-            written += _write_table(out, metric, table)
+            extra = _success_intervals(data) if metric == "success" else ""
+            written += _write_table(out, metric, table, extra)
+    by_method = _used_runs(data)
+    written.append(atomic_write_text(out / "headline.md", "# Headline: after the last task\n\n"
+                                     + readouts.headline(_continual_first(by_method))))
+    written.append(atomic_write_text(out / "budget.md", "# What each method spent\n\n"
+                                     + readouts.budget_table(by_method)))
+    if data.final["success"] is not None:
+        written.append(atomic_write_text(out / "end_reasons.md", "# Why closed-loop episodes ended\n\n"
+                                         + readouts.end_reasons(by_method, data.tasks)))
     return written
+
+
+def _used_runs(data: ReportData) -> dict[str, list[Run]]:
+    return {m: list(s.runs) for m, s in data.selections.items()}
+
+
+def _continual_first(by_method: Mapping[str, list[Run]]) -> dict[str, list[Run]]:
+    return dict(sorted(by_method.items(), key=lambda kv: any(r.offline for r in kv[1])))
+
+
+def _success_intervals(data: ReportData) -> str:
+    expert = next((r.expert_success for s in data.selections.values() for r in s.runs if r.expert_success), None)
+    return "\n## With Wilson 95% intervals (episodes pooled over seeds)\n\n" + readouts.success_table(
+        _used_runs(data), data.tasks, expert)
 
 
 def _write_figures(out: Path, data: ReportData) -> list[Path]:
@@ -201,7 +225,7 @@ def _run_metrics(run: Run, ideals: Mapping[str, IdealReference]) -> dict[str, di
     out: dict[str, dict[str, Any] | None] = {}
     for metric in METRICS:
         matrix = run.matrix(metric)
-        out[metric] = None if not matrix else metrics.summarize(matrix, ideals[metric].value)
+        out[metric] = None if not matrix else metrics.summarize(matrix, ideals[metric].value, MIN_IDEAL)
     return out
 
 
@@ -252,19 +276,34 @@ def _final_table(metric: str, tasks: Sequence[str], selections: Mapping[str, Sel
     return tables.final_row_table(title, tasks, rows, ceiling, _marks(selections), _partial_notes(selections))
 
 
-def _write_table1(out: Path, sections: Mapping[str, tables.Table], ideals: Mapping[str, IdealReference]) -> list[Path]:
+def _write_table1(out: Path, sections: Mapping[str, tables.Table], ideals: Mapping[str, IdealReference],
+                  tasks: Sequence[str] = ()) -> list[Path]:
     if not sections:
         return []
     lines = ["# Table I: continual-learning metrics", "", "Mean ± std over seeds (sample std).", ""]
-    lines += [f"- {i.line}" for i in ideals.values()] + [""]
+    lines += [f"- {i.line}" for i in ideals.values()]
+    lines += [f"- {line}" for line in ideal_floor_notes(ideals, tasks)] + [""]
     md = "\n".join(lines) + "\n" + "\n".join(tables.to_markdown(t) for t in sections.values())
     caption = "Continual-learning metrics (Kemker et al.), mean $\\pm$ std over seeds."
     tex = tables.to_latex(list(sections.values()), caption, "tab:table1")
     return [atomic_write_text(out / "table1.md", md), atomic_write_text(out / "table1.tex", tex)]
 
 
-def _write_table(out: Path, metric: str, table: tables.Table) -> list[Path]:
-    md = f"# Final {metric} per task\n\n" + tables.to_markdown(table)
+def ideal_floor_notes(ideals: Mapping[str, IdealReference], tasks: Sequence[str]) -> list[str]:
+    """Which tasks' α_ideal is too small to normalise by: the Omegas that need them print "—"."""
+    notes = []
+    for metric, ideal in ideals.items():
+        values = ideal.value if isinstance(ideal.value, tuple) else (ideal.value,) * len(tasks)
+        low = [f"{tasks[j] if j < len(tasks) else j} ({v:.2f})" for j, v in enumerate(values)
+               if v is not None and v < MIN_IDEAL]
+        if low:
+            notes.append(f"— ({metric}): α_ideal below {MIN_IDEAL} for {', '.join(low)}: too small to normalise by, "
+                         "so Ω_base (if it is the first task) and Ω_all are not given for this metric.")
+    return notes
+
+
+def _write_table(out: Path, metric: str, table: tables.Table, extra: str = "") -> list[Path]:
+    md = f"# Final {metric} per task\n\n" + tables.to_markdown(table) + extra
     tex = tables.to_latex([table], tables.latex_escape(table.title) + ".", f"tab:{metric}")
     return [atomic_write_text(out / f"{metric}.md", md), atomic_write_text(out / f"{metric}.tex", tex)]
 
@@ -425,15 +464,21 @@ def _readme(data: ReportData, written: Sequence[Path]) -> str:
         "",
     ]
     links = [
+        ("Headline: success and accuracy against rehearsal, with intervals", "headline"),
+        ("What each method spent (policy and generator updates, replayed frames, wall time)", "budget"),
+        ("Why closed-loop episodes ended (success, stop, step cap)", "end_reasons"),
         ("Table I (Omegas, final average, BWT, forgetting)", "table1"),
         ("Final success per task, with the expert ceiling", "success"),
         ("Final accuracy per task", "accuracy"),
     ]
+    if "headline.md" in names:
+        lines += ["## Headline", "", readouts.headline(_continual_first(_used_runs(data)))]
     lines.append("## Tables")
     lines.append("")
     for title, stem in links:
         if f"{stem}.md" in names:
-            lines.append(f"- {title}: [{stem}.md]({stem}.md), [{stem}.tex]({stem}.tex)")
+            tex = f", [{stem}.tex]({stem}.tex)" if f"{stem}.tex" in names else ""
+            lines.append(f"- {title}: [{stem}.md]({stem}.md){tex}")
     lines += ["", "## Figures", ""]
     for title, stem, fmt in (
         ("Forgetting curve", "forgetting_curve", "png"),

@@ -52,6 +52,10 @@ class Run:
     offline: bool
     status: str
     memory_bytes: int | None
+    final_episodes: dict[int, tuple[tuple[str, ...], tuple[int, ...]]] | None = None
+    """after the last stage, per task index: every evaluation episode's end reason and length"""
+    spent: dict[str, Any] | None = None
+    """what the run consumed (policy and model updates, samples, replayed frames, wall seconds)"""
 
     @property
     def directory(self) -> Path:
@@ -180,7 +184,23 @@ def _run_from_dict(path: Path, d: dict[str, Any]) -> Run:
         offline=offline,
         status=str(status),
         memory_bytes=None if memory is None else _int(memory, "memory_bytes"),
+        final_episodes=_final_episodes(d.get("rollouts")),
+        spent=d.get("spent") if isinstance(d.get("spent"), dict) else None,
     )
+
+
+def _final_episodes(rollouts: Any) -> dict[int, tuple[tuple[str, ...], tuple[int, ...]]] | None:
+    if not rollouts:
+        return None
+    last = max(_list(rollouts, "rollouts"), key=lambda r: _int(r["stage"], "rollouts stage"))
+    out = {}
+    for task, ep in last["episodes"].items():
+        ends = tuple(str(e) for e in _list(ep["end"], "rollouts end"))
+        lengths = tuple(_int(n, "rollouts length") for n in _list(ep["length"], "rollouts length"))
+        if len(ends) != len(lengths):
+            raise ValueError("rollouts: end and length differ in count")
+        out[int(task)] = (ends, lengths)
+    return out
 
 
 def _curve_point(p: Any) -> CurvePoint:

@@ -27,6 +27,14 @@ class Episode:
     def length(self) -> int:
         return int(len(self.actions))
 
+    @property
+    def end(self) -> str:
+        """Why the episode ended: "success" (Meta-World's own flag), "stop" (the actor chose to stop before
+        success) or "cap" (it ran out of moves)."""
+        if self.success:
+            return "success"
+        return "stop" if len(self.actions) and int(self.actions[-1]) == STOP else "cap"
+
 
 def rollout(
     env: DiscreteEnv, act: ActFn, seed: int, cap: int, on_reset: Callable[[DiscreteEnv], None] | None = None

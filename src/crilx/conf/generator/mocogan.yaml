@@ -1,7 +1,15 @@
 # MoCoGAN-style video generator (content code + GRU motion codes, image and video critics), for tdgr.
+# Same budget rule as the first-frame WGAN-GP (steps, frames per step, width, optimiser, EMA): the methods differ
+# in what they generate, not in how much their GANs are trained. `batch_size` counts real frames per critic
+# update: the image critic scores that many single frames, the video critic as many frames in clips.
 name: mocogan
-steps: ${budget.video_steps}
-batch_size: ${budget.video_batch}
-gen_base: ${budget.video_width}
-critic_base: ${budget.video_width}
+steps: ${budget.generator_steps}
+batch_size: ${budget.generator_batch}
+gen_base: ${budget.gan_width}
+critic_base: ${budget.gan_width}
 clip_len: ${budget.video_clip}
+lr: 2.0e-4
+betas: [0.0, 0.9]
+n_critic: 5
+gp_lambda: 10.0
+ema_decay: 0.999

@@ -16,11 +16,9 @@ budget:
   generator_batch: 64
   predictor_steps: 20000
   predictor_batch: 256
-  video_steps: 20000
-  video_batch: 16
   video_clip: 16
   gan_width: 64
   predictor_width: 64
-  video_width: 64
 eval:
   episodes: 20
+  final_episodes: 50

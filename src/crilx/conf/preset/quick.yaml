@@ -17,11 +17,9 @@ budget:
   generator_batch: 32
   predictor_steps: 200
   predictor_batch: 32
-  video_steps: 40
-  video_batch: 4
   video_clip: 16
   gan_width: 32
   predictor_width: 32
-  video_width: 16
 eval:
-  episodes: 10
+  episodes: 10          # after tasks 1 and 2
+  final_episodes: 30    # after the last task: the headline figures

@@ -16,12 +16,10 @@ budget:
   generator_batch: 16
   predictor_steps: 40
   predictor_batch: 32
-  video_steps: 20
-  video_batch: 4
   video_clip: 13
   gan_width: 16
   predictor_width: 16
-  video_width: 8
 eval:
   episodes: 1
+  final_episodes: 1
   workers: 1            # one episode per task: worker start-up would cost more than it saves

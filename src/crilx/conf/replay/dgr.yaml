@@ -1,3 +1,6 @@
 # Original DGR: independent generated states labelled by the previous policy.
 name: dgr
-sample_factor: 10       # images per earlier task = factor x the new task's demonstrations (the paper's 10x)
+# null (the framework's parity rule): per earlier task as many images as a trajectory method replays frames,
+# i.e. new-task demonstrations x that task's mean demonstration length. An integer k replays k images per
+# new-task demonstration instead; the paper's setting is 10 (`replay.sample_factor=10`).
+sample_factor: null

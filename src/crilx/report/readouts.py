@@ -1,0 +1,161 @@
+"""The tables a reader checks first: the headline (success and accuracy against rehearsal, with intervals),
+final success per task with Wilson intervals, why episodes ended, and what every method spent.
+
+They take the selected runs per method and return Markdown; numbers come only from results.json.
+"""
+
+from __future__ import annotations
+
+import statistics
+from collections.abc import Mapping, Sequence
+
+from crilx.metrics import MIN_IDEAL
+from crilx.report.collect import Run
+from crilx.report.intervals import ratio_interval, wilson
+
+REFERENCE = "rehearsal"
+ENDS = ("success", "stop", "cap")
+
+
+def _final_mean(row: Sequence[float | None]) -> float | None:
+    vals = [v for v in row if v is not None]
+    return sum(vals) / len(vals) if vals else None
+
+
+def _last_row(matrix) -> tuple:
+    rows = [r for r in matrix or () if any(v is not None for v in r)]
+    return rows[-1] if rows else ()
+
+
+def final_average(run: Run, metric: str) -> float | None:
+    return _final_mean(_last_row(run.matrix(metric)))
+
+
+def pooled_success(runs: Sequence[Run], task: int | None = None) -> tuple[int, int] | None:
+    """(successes, episodes) after the last stage over `runs`, for one task or all; None without episodes."""
+    k = n = 0
+    for r in runs:
+        if not r.final_episodes:
+            return None
+        for t, (ends, _) in r.final_episodes.items():
+            if task is None or t == task:
+                k += sum(e == "success" for e in ends)
+                n += len(ends)
+    return (k, n) if n else None
+
+
+def _fmt(v: float | None, digits: int = 3) -> str:
+    return "—" if v is None else f"{v:.{digits}f}"
+
+
+def _mean_std(values: Sequence[float | None]) -> str:
+    vals = [v for v in values if v is not None]
+    if not vals:
+        return "—"
+    if len(vals) == 1:
+        return f"{vals[0]:.3f}"
+    return f"{statistics.fmean(vals):.3f} ± {statistics.stdev(vals):.3f}"
+
+
+def _proportion(runs: Sequence[Run], task: int | None = None) -> str:
+    pooled = pooled_success(runs, task)
+    if pooled is None:
+        return "—"
+    k, n = pooled
+    lo, hi = wilson(k, n)  # type: ignore[misc]
+    return f"{k / n:.3f} [{lo:.2f}, {hi:.2f}]"
+
+
+def _ratio(values: Sequence[float | None], ref: Sequence[float | None]) -> str:
+    r = ratio_interval([v for v in values if v is not None], [v for v in ref if v is not None])
+    return "—" if r is None else f"{r[0]:.2f} [{r[1]:.2f}, {r[2]:.2f}]"
+
+
+def headline(runs_by_method: Mapping[str, Sequence[Run]]) -> str:
+    """Success beside accuracy after the last task, each with its ratio to rehearsal and an interval."""
+    ref = runs_by_method.get(REFERENCE, ())
+    ref_s = [final_average(r, "success") for r in ref]
+    ref_a = [final_average(r, "accuracy") for r in ref]
+    lines = [
+        "| method | seeds | final success [95% CI] | success × rehearsal [95% CI] | final accuracy | "
+        "accuracy × rehearsal [95% CI] |",
+        "| --- | ---: | ---: | ---: | ---: | ---: |",
+    ]
+    for method, runs in runs_by_method.items():
+        s = [final_average(r, "success") for r in runs]
+        a = [final_average(r, "accuracy") for r in runs]
+        lines.append(f"| {method} | {len(runs)} | {_proportion(runs)} | {_ratio(s, ref_s) if ref else '—'} | "
+                     f"{_mean_std(a)} | {_ratio(a, ref_a) if ref else '—'} |")
+    notes = [
+        "",
+        "Final success: closed-loop episodes after the last task, pooled over seeds and tasks, with the Wilson "
+        "95% interval. Final accuracy: held-out action accuracy on all tasks, mean ± std over seeds. "
+        "Ratios: mean over seeds against rehearsal's, with a 95% interval from resampling seeds; "
+        f"'—' where rehearsal's figure is below {MIN_IDEAL} (a ratio over a figure near zero is noise).",
+    ]
+    return "\n".join(lines + notes) + "\n"
+
+
+def success_table(runs_by_method: Mapping[str, Sequence[Run]], tasks: Sequence[str],
+                  expert: Sequence[float | None] | None = None) -> str:
+    """Final success per task, pooled over seeds, with Wilson 95% intervals."""
+    lines = ["| method | seeds | " + " | ".join(tasks) + " | all |",
+             "| --- | ---: | " + " | ".join("---:" for _ in tasks) + " | ---: |"]
+    for method, runs in runs_by_method.items():
+        cells = [_proportion(runs, j) for j in range(len(tasks))] + [_proportion(runs)]
+        lines.append(f"| {method} | {len(runs)} | " + " | ".join(cells) + " |")
+    if expert:
+        lines.append("| expert | — | " + " | ".join(_fmt(v, 2) for v in expert) + f" | {_fmt(_final_mean(expert), 2)} |")
+    lines += ["", "Pooled successes / episodes over seeds after the last task, [Wilson 95% interval]; "
+              "expert: the scripted expert on the same evaluation resets."]
+    return "\n".join(lines) + "\n"
+
+
+def end_reasons(runs_by_method: Mapping[str, Sequence[Run]], tasks: Sequence[str]) -> str:
+    """Why final-stage episodes ended: shares of success / stop (the policy stopped early) / cap, and mean length."""
+    lines = ["| method | " + " | ".join(tasks) + " |", "| --- | " + " | ".join("---:" for _ in tasks) + " |"]
+    for method, runs in runs_by_method.items():
+        cells = []
+        for j in range(len(tasks)):
+            ends: list[str] = []
+            lengths: list[int] = []
+            for r in runs:
+                if r.final_episodes and j in r.final_episodes:
+                    ends += r.final_episodes[j][0]
+                    lengths += r.final_episodes[j][1]
+            if not ends:
+                cells.append("—")
+                continue
+            shares = " / ".join(f"{sum(e == k for e in ends) / len(ends):.2f}" for k in ENDS)
+            cells.append(f"{shares} ({statistics.fmean(lengths):.0f})")
+        lines.append(f"| {method} | " + " | ".join(cells) + " |")
+    lines += ["", "Each cell: share of episodes that ended in success / a stop before success / the step cap, "
+              "pooled over seeds after the last task, (mean length in moves)."]
+    return "\n".join(lines) + "\n"
+
+
+def budget_table(runs_by_method: Mapping[str, Sequence[Run]]) -> str:
+    """What each method spent per run (mean over seeds): parity is read off this table."""
+    cols = ("policy updates", "policy samples", "generator updates", "generator samples", "predictor updates",
+            "replayed frames / earlier task", "wall min (mean, max)")
+    lines = ["| method | seeds | " + " | ".join(cols) + " |", "| --- | ---: | " + " | ".join("---:" for _ in cols) + " |"]
+    for method, runs in runs_by_method.items():
+        spent = [r.spent for r in runs if r.spent]
+        if not spent:
+            lines.append(f"| {method} | {len(runs)} | " + " | ".join("—" for _ in cols) + " |")
+            continue
+
+        def mean(key: str, model: str | None = None, s=spent) -> str:
+            vals = [(x["models"].get(model, {}) if model else x).get(key) for x in s]
+            vals = [v for v in vals if v is not None]
+            return f"{statistics.fmean(vals):,.0f}" if vals else "0"
+
+        walls = [x["wall_seconds"] / 60 for x in spent]
+        cells = [mean("policy_updates"), mean("policy_samples"), mean("updates", "generator"),
+                 mean("samples", "generator"), mean("updates", "predictor"), mean("replay_frames_per_task_mean"),
+                 f"{statistics.fmean(walls):.1f}, {max(walls):.1f}"]
+        lines.append(f"| {method} | {len(runs)} | " + " | ".join(cells) + " |")
+    lines += ["", "Per run, summed over stages: policy updates and the frames they drew; generator updates (a critic "
+              "update for a GAN, an optimiser step for a VAE) and the real frames they scored; predictor updates; "
+              "replayed frames per earlier task and stage; wall time of the whole run (evaluation included)."]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,82 @@
+"""The fairness rules: equal policy updates for the offline model, equal generator budgets and replayed frames,
+success that can be read (episode end reasons, intervals) and no Omega divided by a figure near zero."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from conftest import run_tiny
+from crilx import metrics
+from crilx.report.intervals import ratio_interval, wilson
+
+FAST = ["eval.episodes=2", "eval.final_episodes=3"]
+
+
+def test_wilson_interval_matches_known_values():
+    lo, hi = wilson(15, 30)
+    assert lo == pytest.approx(0.3315, abs=1e-3) and hi == pytest.approx(0.6685, abs=1e-3)
+    lo, hi = wilson(0, 30)
+    assert lo == 0.0 and hi == pytest.approx(0.1135, abs=1e-3)
+    assert wilson(30, 30)[1] == 1.0 and wilson(0, 0) is None
+
+
+def test_ratio_is_refused_over_a_figure_near_zero():
+    assert ratio_interval([0.1, 0.2], [0.02, 0.05]) is None
+    r, lo, hi = ratio_interval([0.4, 0.5, 0.6], [0.8, 0.9, 1.0])
+    assert r == pytest.approx(0.5 / 0.9) and lo <= r <= hi
+
+
+def test_no_omega_divides_by_an_ideal_near_zero():
+    R = [[0.1], [0.2, 0.9], [0.1, 0.8, 0.9]]
+    assert metrics.omega_all(R, [0.033, 1.0, 1.0], metrics.MIN_IDEAL) is None
+    assert metrics.omega_base(R, [0.033, 1.0, 1.0], metrics.MIN_IDEAL) is None
+    assert metrics.omega_all(R, [0.033, 1.0, 1.0]) > 1.5  # what the unguarded definition would print
+    assert metrics.omega_base(R, [0.5, 1.0, 1.0], metrics.MIN_IDEAL) == pytest.approx(0.3)
+
+
+def test_offline_model_makes_as_many_policy_updates_as_a_sequential_method(tmp_path):
+    joint = run_tiny(tmp_path / "j", "joint", *FAST)
+    finetune = run_tiny(tmp_path / "f", "finetune", *FAST)
+    tasks = len(finetune["tasks"])
+    steps = finetune["config"]["train"]["steps"]
+    assert joint["spent"]["policy_updates"] == finetune["spent"]["policy_updates"] == tasks * steps
+    assert joint["curve"][-1]["step"] == tasks * steps
+
+
+def test_generative_methods_get_equal_budgets_and_replay_equal_frames(tmp_path):
+    runs = {m: run_tiny(tmp_path / m, m, *FAST) for m in ("cril", "dgr", "tdgr")}
+    gen = {m: r["spent"]["models"]["generator"] for m, r in runs.items()}
+    assert len({(g["updates"], g["samples"]) for g in gen.values()}) == 1, gen
+    assert gen["cril"]["updates"] > 0
+    assert runs["cril"]["spent"]["models"]["predictor"]["updates"] > 0
+    # dgr replays, per earlier task, new demonstrations x that task's mean demonstration length
+    cfg = runs["dgr"]["config"]
+    stage = runs["dgr"]["spent"]["stages"][1]
+    assert list(stage["replay_episodes_per_task"]) == ["0"]
+    demo_frames = runs["dgr"]["data_access"]
+    assert stage["replay_frames_per_task"]["0"] > cfg["data"]["train_episodes"]  # more than one per demonstration
+    tdgr = runs["tdgr"]["spent"]["stages"][1]
+    assert tdgr["replay_episodes_per_task"]["0"] == cfg["data"]["train_episodes"]
+    ratio = stage["replay_frames_per_task"]["0"] / tdgr["replay_frames_per_task"]["0"]
+    assert 0.5 < ratio < 2.0, (stage, tdgr)
+    assert demo_frames  # the ledger is there
+
+
+def test_paper_dgr_setting_replays_ten_images_per_demonstration(tmp_path):
+    out = run_tiny(tmp_path, "dgr", *FAST, "replay.sample_factor=10")
+    n = out["config"]["data"]["train_episodes"]
+    assert out["spent"]["stages"][1]["replay_frames_per_task"]["0"] == 10 * n
+
+
+def test_every_episode_records_why_it_ended(tmp_path):
+    out = run_tiny(tmp_path, "finetune", *FAST)
+    counts = [len(st["episodes"]["0"]["end"]) for st in out["rollouts"]]
+    assert counts == [2, 3]  # intermediate stage, then the final one
+    for st, row in zip(out["rollouts"], out["success"], strict=True):
+        for task, ep in st["episodes"].items():
+            assert set(ep["end"]) <= {"success", "stop", "cap"}
+            assert len(ep["length"]) == len(ep["end"]) and min(ep["length"]) >= 1
+            share = sum(e == "success" for e in ep["end"]) / len(ep["end"])
+            assert math.isclose(share, row[int(task)])
