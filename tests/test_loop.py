@@ -74,7 +74,7 @@ def test_a_finished_run_is_skipped_and_a_killed_one_resumes_to_the_same_result(t
     (run_dir / "checkpoints" / "stage2.sha256").unlink()
     partial = dict(first, status="partial")
     (run_dir / "results.json").write_text(json.dumps(partial))
-    assert load_latest(run_dir / "checkpoints")["state"]["stages_done"] == 1
+    assert load_latest(run_dir / "checkpoints")["parts"]["state"]["stages_done"] == 1
     resumed = run_tiny(tmp_path / "b", method)
     assert resumed["accuracy"] == full["accuracy"]
     assert [p["accuracy"] for p in resumed["curve"]] == [p["accuracy"] for p in full["curve"]]

@@ -5,11 +5,9 @@ from __future__ import annotations
 import hashlib
 import io
 import logging
-import random
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import torch
 
 from crilx.io import atomic_write_bytes, atomic_write_text
@@ -19,16 +17,6 @@ log = logging.getLogger(__name__)
 
 class CheckpointError(RuntimeError):
     pass
-
-
-def rng_state() -> dict[str, Any]:
-    return {"torch": torch.get_rng_state(), "numpy": np.random.get_state(), "python": random.getstate()}
-
-
-def set_rng_state(state: dict[str, Any]) -> None:
-    torch.set_rng_state(state["torch"])
-    np.random.set_state(state["numpy"])
-    random.setstate(state["python"])
 
 
 def save(folder: Path, stage: int, payload: dict[str, Any]) -> Path:

@@ -10,7 +10,7 @@ import random
 import resource
 import sys
 import time
-from dataclasses import asdict
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -18,7 +18,6 @@ import numpy as np
 import torch
 from omegaconf import DictConfig, OmegaConf
 
-from crilx import checkpoint
 from crilx.config import tasks_of, validate
 from crilx.continual import Budget, LoopParts, RunState, run_continual
 from crilx.data.split import split_episodes
@@ -31,8 +30,9 @@ from crilx.models.dcgan import num_bytes
 from crilx.models.policy import POLICIES
 from crilx.replay import build_replay
 from crilx.sources import source_of
-from crilx.stream import Access, TaskStream
+from crilx.stream import TaskStream
 from crilx.train.policy_trainer import PolicyTrainer
+from crilx.workspace import GlobalRng, RunClock, Value, Workspace, peek
 
 log = logging.getLogger(__name__)
 
@@ -75,23 +75,71 @@ def versions() -> dict[str, str]:
     return out
 
 
+@dataclass
+class RunParts:
+    """Everything one run is built from; `workspace` names the parts whose state a checkpoint holds."""
+
+    tasks: list[str]
+    stream: TaskStream
+    trainer: PolicyTrainer
+    strategy: Any
+    evaluator: Evaluator
+    logger: Any
+    state: RunState
+    workspace: Workspace
+    data_seconds: float
+    clock: RunClock
+    device: torch.device
+
+
 def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     """Run (or resume, or skip if finished) the continual experiment that `cfg` describes, in `run_dir`."""
     validate(cfg)
     run_dir = Path(run_dir)
     results_path = run_dir / "results.json"
     digest = config_digest(cfg)
-    if results_path.exists():
-        done = json.loads(results_path.read_text())
-        if done.get("config_digest") != digest:
-            raise RunConflictError(
-                f"{run_dir} holds a run with another config; pick another sweep=NAME or out_root=DIR"
-            )
-        if done.get("status") == "complete":
-            log.info("already finished: %s", results_path)
-            return done
+    done = _finished(results_path, digest, run_dir)
+    if done is not None:
+        return done
 
-    started = time.perf_counter()
+    parts = build_parts(cfg, run_dir, digest)
+    loop = LoopParts(parts.tasks, parts.stream, parts.trainer, parts.strategy, parts.evaluator, parts.logger,
+                     Budget(cfg.train.steps, cfg.train.batch_size, cfg.train.curve_every),
+                     parts.device, cfg.seed, run_dir, progress=cfg.progress)
+
+    def on_stage_done(st: RunState) -> None:
+        parts.workspace.save(run_dir / "checkpoints", st.stages_done)
+        atomic_write_json(results_path, results_of(cfg, parts, digest, "partial"))
+
+    try:
+        run_continual(loop, parts.state, on_stage_done)
+        out = results_of(cfg, parts, digest, "complete")
+        _check_finite(out)
+        atomic_write_json(results_path, out)
+        parts.logger.summary({"final_accuracy": _mean_last(parts.state.accuracy),
+                              "final_success": _mean_last(parts.state.success)})
+        return out
+    finally:
+        parts.evaluator.close()
+        parts.logger.finish()
+
+
+def _finished(results_path: Path, digest: str, run_dir: Path) -> dict[str, Any] | None:
+    """A finished run's results (the run is skipped), None to go on; another config's run is refused."""
+    if not results_path.exists():
+        return None
+    done = json.loads(results_path.read_text())
+    if done.get("config_digest") != digest:
+        raise RunConflictError(f"{run_dir} holds a run with another config; pick another sweep=NAME or out_root=DIR")
+    if done.get("status") == "complete":
+        log.info("already finished: %s", results_path)
+        return done
+    return None
+
+
+def build_parts(cfg: DictConfig, run_dir: Path, digest: str) -> RunParts:
+    """Build every part from the config, then restore them from the newest checkpoint if there is one."""
+    clock = RunClock()
     if cfg.threads:
         torch.set_num_threads(cfg.threads)
     device = resolve_device(cfg.device)
@@ -105,85 +153,66 @@ def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     stream = TaskStream(demos, splits)
     data_seconds = time.perf_counter() - t0
 
-    policy_cfg = OmegaConf.to_container(cfg.policy, resolve=True)
-    augment = policy_cfg.pop("augment", None) or {}  # type: ignore[union-attr]
-    policy_kwargs = {"frame_size": cfg.data.env.frame_size, **{k: v for k, v in policy_cfg.items() if k != "name"}}
-    policy = POLICIES.build(cfg.policy.name, **policy_kwargs)
-    augment_cfg = AugmentConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in augment.items()})
+    policy_name, policy_kwargs, augment_cfg = policy_spec(cfg)
+    policy = POLICIES.build(policy_name, **policy_kwargs)
     trainer = PolicyTrainer(policy, cfg.train.lr, augment_cfg, device, seed=cfg.seed)
     strategy = build_replay(cfg, len(tasks), device, seed=cfg.seed + 1)
 
     ckpt_dir = run_dir / "checkpoints"
-    state = RunState()
-    saved = checkpoint.load_latest(ckpt_dir)
-    resume_id = None
-    if saved is not None:
-        if saved["config_digest"] != digest:
-            raise RunConflictError(f"{ckpt_dir} holds checkpoints of another config; pick another sweep=NAME")
-        state = RunState(**saved["state"])
-        trainer.load_state_dict(saved["trainer"])
-        strategy.load_state_dict(saved["strategy"])
-        stream.ledger = [Access(**a) for a in saved["ledger"]]
-        checkpoint.set_rng_state(saved["rng"])
-        resume_id = saved.get("wandb_id")
-        log.info("resuming %s after stage %d", run_dir, state.stages_done)
-
+    saved = peek(ckpt_dir)
+    if saved is not None and saved.get("config_digest") != digest:
+        raise RunConflictError(f"{ckpt_dir} holds checkpoints of another config; pick another sweep=NAME")
+    resume_id = saved["parts"]["logger"]["value"] if saved is not None and "parts" in saved else None
     logger = build_logger(cfg, run_dir, resume_id=resume_id)
     evaluator = Evaluator(
         stream, tasks, device, episodes=cfg.eval.episodes, final_episodes=cfg.eval.final_episodes,
         eval_seed=cfg.eval.seed,
         make_env=lambda t: source.make_env(cfg, t), make_expert=source.make_expert, step_cap=source.step_cap,
         gifs=cfg.eval.gifs, cache_dir=Path(cfg.data.root), workers=cfg.eval.workers,
-        worker_spec=WorkerSpec(cfg.policy.name, policy_kwargs,
+        worker_spec=WorkerSpec(policy_name, policy_kwargs,
                                cfg.task_sequence.name, OmegaConf.to_container(cfg, resolve=True)),
         progress=cfg.progress, log=logger.log, media=logger.video,
     )
-    if saved is not None and saved.get("expert_success"):
-        evaluator.expert_success = saved["expert_success"]
-    parts = LoopParts(tasks, stream, trainer, strategy, evaluator, logger,
-                      Budget(cfg.train.steps, cfg.train.batch_size, cfg.train.curve_every),
-                      device, cfg.seed, run_dir, progress=cfg.progress)
-    if saved is None:
+    state = RunState()
+    workspace = Workspace(digest, {
+        "state": state, "trainer": trainer, "strategy": strategy, "stream": stream, "evaluator": evaluator,
+        "clock": clock, "logger": Value(lambda: getattr(getattr(logger, "run", None), "id", None)),
+        "rng": GlobalRng(),  # last: restoring the others must not draw from the restored RNGs
+    })
+    if saved is not None:
+        workspace.load_state_dict(saved)
+        log.info("resuming %s after stage %d", run_dir, state.stages_done)
+    else:
         logger.log({"event": "start", "method": cfg.method.name, "seed": cfg.seed, "tasks": tasks})
-    prior_seconds = saved["elapsed"] if saved is not None else 0.0
+    return RunParts(tasks, stream, trainer, strategy, evaluator, logger, state, workspace, data_seconds, clock, device)
 
-    def results(st: RunState, status: str) -> dict[str, Any]:
-        elapsed = prior_seconds + time.perf_counter() - started
-        kept = strategy.memory_bytes()
-        return {
-            "method": cfg.method.name, "seed": cfg.seed, "sweep": cfg.sweep, "preset": cfg.preset.name,
-            "tasks": tasks, "offline": bool(strategy.offline), "status": status,
-            "accuracy": st.accuracy, "success": st.success, "expert_success": evaluator.expert_success,
-            "curve": st.curve, "task_boundaries": st.task_boundaries, "replay_stats": st.replay_stats,
-            "spent": _spent_totals(st.spent, prior_seconds + time.perf_counter() - started), "rollouts": st.rollouts,
-            "timings": {**st.timings, "data_load": data_seconds, "total": elapsed, "stages": st.stage_timings},
-            "memory_bytes": kept,
-            "memory": {"replay_bytes": kept, "policy_bytes": num_bytes(policy)},
-            "data_access": stream.ledger_dicts(), "device": str(device),
-            "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
-            "config_digest": digest, "config": OmegaConf.to_container(cfg, resolve=True), "versions": versions(),
-            "command": " ".join(sys.argv),
-        }
 
-    def on_stage_done(st: RunState) -> None:
-        checkpoint.save(ckpt_dir, st.stages_done, {
-            "config_digest": digest, "state": asdict(st), "trainer": trainer.state_dict(),
-            "strategy": strategy.state_dict(), "ledger": stream.ledger_dicts(), "rng": checkpoint.rng_state(),
-            "expert_success": evaluator.expert_success, "elapsed": prior_seconds + time.perf_counter() - started,
-            "wandb_id": getattr(getattr(logger, "run", None), "id", None),
-        })
-        atomic_write_json(results_path, results(st, "partial"))
+def policy_spec(cfg: DictConfig) -> tuple[str, dict[str, Any], AugmentConfig]:
+    """The policy's registry name, its constructor arguments and its augmentation, from `cfg.policy`."""
+    policy_cfg = OmegaConf.to_container(cfg.policy, resolve=True)
+    augment = policy_cfg.pop("augment", None) or {}  # type: ignore[union-attr]
+    kwargs = {"frame_size": cfg.data.env.frame_size, **{k: v for k, v in policy_cfg.items() if k != "name"}}
+    augment_cfg = AugmentConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in augment.items()})
+    return cfg.policy.name, kwargs, augment_cfg
 
-    try:
-        state = run_continual(parts, state, on_stage_done)
-        out = results(state, "complete")
-        _check_finite(out)
-        atomic_write_json(results_path, out)
-        logger.summary({"final_accuracy": _mean_last(state.accuracy), "final_success": _mean_last(state.success)})
-        return out
-    finally:
-        evaluator.close()
-        logger.finish()
+
+def results_of(cfg: DictConfig, parts: RunParts, digest: str, status: str) -> dict[str, Any]:
+    """results.json: every figure measured so far, what was spent, and how to reproduce it."""
+    st, kept, elapsed = parts.state, parts.strategy.memory_bytes(), parts.clock.seconds()
+    return {
+        "method": cfg.method.name, "seed": cfg.seed, "sweep": cfg.sweep, "preset": cfg.preset.name,
+        "tasks": parts.tasks, "offline": bool(parts.strategy.offline), "status": status,
+        "accuracy": st.accuracy, "success": st.success, "expert_success": parts.evaluator.expert_success,
+        "curve": st.curve, "task_boundaries": st.task_boundaries, "replay_stats": st.replay_stats,
+        "spent": _spent_totals(st.spent, elapsed), "rollouts": st.rollouts,
+        "timings": {**st.timings, "data_load": parts.data_seconds, "total": elapsed, "stages": st.stage_timings},
+        "memory_bytes": kept,
+        "memory": {"replay_bytes": kept, "policy_bytes": num_bytes(parts.trainer.policy)},
+        "data_access": parts.stream.ledger_dicts(), "device": str(parts.device),
+        "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
+        "config_digest": digest, "config": OmegaConf.to_container(cfg, resolve=True), "versions": versions(),
+        "command": " ".join(sys.argv),
+    }
 
 
 def _spent_totals(stages: list[dict[str, Any]], seconds: float) -> dict[str, Any]:

@@ -89,3 +89,10 @@ class TaskStream:
 
     def ledger_dicts(self) -> list[dict]:
         return [asdict(a) for a in self.ledger]
+
+    def state_dict(self) -> dict:
+        """The ledger is the stream's state: a resumed run keeps every access made before it stopped."""
+        return {"ledger": self.ledger_dicts()}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.ledger = [Access(**a) for a in state["ledger"]]

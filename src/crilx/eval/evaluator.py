@@ -132,6 +132,12 @@ class Evaluator:
         return [run_policy(self._env(j), policy, self.device, job)
                 for j, job in zip(tqdm(learned, desc="rollouts", disable=not self.progress, leave=False), jobs)]
 
+    def state_dict(self) -> dict[str, Any]:
+        return {"expert_success": list(self.expert_success)}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.expert_success = list(state["expert_success"])
+
     def close(self) -> None:
         if self._pool is not None:
             self._pool.close()
