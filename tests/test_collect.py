@@ -18,12 +18,13 @@ import numpy as np
 import pytest
 
 import crilx.data.collect as col
-from crilx.data.collect import collect, specs_from_config
+from crilx.data.collect import collect
 from crilx.data.seeds import episode_seed
 from crilx.data.store import DemoSpec, DemoStore
 from crilx.experts import make_expert
 from crilx.sim.env import EnvSettings
 from crilx.sim.rollout import Episode
+from crilx.sources import specs_from_config
 
 REACH = make_expert("reach-v3").version
 

@@ -6,7 +6,8 @@ import pytest
 from hydra.errors import HydraException, MissingConfigException
 
 from crilx.components import registries
-from crilx.config import ConfigError, compose_config, group_options, validate
+from crilx.config import ConfigError, compose_config, group_options
+from crilx.validate import validate
 
 METHODS = group_options("method")
 PRESETS = group_options("preset")

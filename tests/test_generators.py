@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import torch
 
-from crilx.models import GENERATORS
+from crilx.models import FRAME_GENERATORS
 from crilx.models.convert import to_numpy, to_tensor
 from crilx.models.wgangp import ConditionalCritic
 
@@ -24,11 +24,11 @@ def _data(n: int = 32, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _build(name: str, seed: int = 0, **extra):
-    return GENERATORS.build(name, num_tasks=2, device=CPU, seed=seed, **TINY[name], **extra)
+    return FRAME_GENERATORS.build(name, num_tasks=2, device=CPU, seed=seed, **TINY[name], **extra)
 
 
 def test_registered():
-    assert {"wgangp", "vae"} <= set(GENERATORS.names())
+    assert {"wgangp", "vae"} <= set(FRAME_GENERATORS.names())
 
 
 def test_convert_round_trip():

@@ -7,7 +7,7 @@ import pytest
 import torch
 
 from crilx.models.mocogan import EpisodeBank, MoCoGAN
-from crilx.models.registry import GENERATORS
+from crilx.models.registry import TRAJECTORY_GENERATORS
 from crilx.train.guard import DivergenceError
 from crilx.trajectories import Trajectories
 
@@ -46,7 +46,7 @@ def trajs() -> Trajectories:
 
 
 def build(seed: int = 0, **over) -> MoCoGAN:
-    return GENERATORS.build("mocogan", num_tasks=2, device="cpu", seed=seed, **{**TINY, **over})
+    return TRAJECTORY_GENERATORS.build("mocogan", num_tasks=2, device="cpu", seed=seed, **{**TINY, **over})
 
 
 def losses(result: dict) -> dict:

@@ -331,3 +331,18 @@ def test_an_ideal_near_zero_prints_a_dash_and_says_why(tmp_path):
     rows = table_rows(text, "Closed-loop success rate")
     assert rows["rehearsal"][1] == "—" and rows["rehearsal"][3] == "—"  # Ω_base and Ω_all
     assert rows["rehearsal"][2] != "—"  # Ω_new needs no ideal
+
+
+def test_replay_fidelity_table_from_replay_stats(tmp_path):
+    sweep = build_sweep(tmp_path / "s", partial=False)
+    fid = {"kid": 0.5, "identifiability": 0.25, "action_tv": 0.75, "stop_rate": 0.0, "length_mean": 40.0,
+           "real_length_mean": 37.0, "episodes": 20, "frames": 800}
+    for seed in (1, 2):
+        data = results("cril", seed, ACCURACY[("cril", seed)],
+                       replay_stats=[{"stage": 0}, {"stage": 1, "fidelity": {"0": fid}}])
+        write_run(sweep, data)
+    out = tmp_path / "out"
+    build_report(sweep, out)
+    line = next(ln for ln in (out / "fidelity.md").read_text().splitlines() if ln.startswith("| cril"))
+    assert line.split("|")[2:10] == [" 2 ", " reach-v3 ", " 0.500 ", " 0.250 ", " 0.750 ", " 0.000 ", " 40.000 ",
+                                     " 37.000 "]

@@ -1,26 +1,29 @@
-"""The config schema, composition outside a Hydra app, and the one up-front validation of a resolved config.
+"""The config schema and composition outside a Hydra app.
 
-The schema types the root keys so that `seed=abc` fails at composition; `validate`
-checks what types cannot (ranges, names in registries, writable paths) before any
-work starts, and every problem is one line naming the field and what is allowed.
+Every key is typed: the root by `RootSchema`, and each option of a config group by its
+own schema, which the option's yaml file names first in its defaults list
+(`- /schema/<group>/<option>@_here_`). So `seed=abc`, `generator.lambda_gp=abc` and a
+misspelt key such as `generator.lamda_gp=3` fail at composition. What types cannot say
+(ranges, which components fit a method, writable paths) is checked by `crilx.validate`.
 """
 
 from __future__ import annotations
 
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from hydra.core.config_store import ConfigStore
-from omegaconf import MISSING, DictConfig, OmegaConf
+from omegaconf import MISSING, DictConfig
 
 CONF_DIR = Path(__file__).parent / "conf"
-DEVICES = ("auto", "cpu", "cuda")
 
 
 class ConfigError(ValueError):
     """A bad setting; the message is one line naming the field and what is allowed."""
+
+
+# -- the root ----------------------------------------------------------------------------------
 
 
 @dataclass
@@ -90,7 +93,7 @@ class RootSchema:
     budget: BudgetSchema = field(default_factory=BudgetSchema)
     eval: EvalSchema = field(default_factory=EvalSchema)
     preset: PresetSchema = field(default_factory=PresetSchema)
-    # component groups: free-form, each checked against its registry by `validate`
+    # config groups: each option's own schema (below) types the node; null where a method needs no such part
     policy: Any = None
     replay: Any = None
     generator: Any = None
@@ -100,7 +103,144 @@ class RootSchema:
     method: Any = None
 
 
-ConfigStore.instance().store(name="crilx_schema", node=RootSchema)
+# -- the options of the config groups: one schema per option, all values from the option's yaml ---
+
+
+@dataclass
+class AugmentSchema:
+    erasing_p: float = MISSING
+    erasing_scale: list[float] = MISSING
+    jitter: float = MISSING
+    noise_std: float = MISSING
+    blur_p: float = MISSING
+    blur_sigma: list[float] = MISSING
+
+
+@dataclass
+class CNNPolicySchema:
+    name: str = MISSING
+    channels: list[int] = MISSING
+    kernels: list[int] = MISSING
+    hidden: list[int] = MISSING
+    augment: AugmentSchema = field(default_factory=AugmentSchema)
+
+
+@dataclass
+class ReplaySchema:
+    """A strategy without settings of its own (finetune, rehearsal, joint, tdgr)."""
+
+    name: str = MISSING
+
+
+@dataclass
+class DGRReplaySchema(ReplaySchema):
+    sample_factor: int | None = MISSING  # null: the framework's parity rule (see crilx.replay.dgr)
+
+
+@dataclass
+class CRILReplaySchema(ReplaySchema):
+    length_margin: float = MISSING
+
+
+@dataclass
+class FitSchema:
+    """What every trained component has: its registered name and its training budget."""
+
+    name: str = MISSING
+    steps: int = MISSING
+    batch_size: int = MISSING
+
+
+@dataclass
+class WGANGPSchema(FitSchema):
+    z_dim: int = MISSING
+    base_channels: int = MISSING
+    lambda_gp: float = MISSING
+    n_critic: int = MISSING
+    lr: float = MISSING
+    betas: list[float] = MISSING
+    critic_norm: str = MISSING
+    conditioning: str = MISSING
+    ema_decay: float = MISSING
+
+
+@dataclass
+class VAESchema(FitSchema):
+    z_dim: int = MISSING
+    base_channels: int = MISSING
+    beta: float = MISSING
+    lr: float = MISSING
+
+
+@dataclass
+class MoCoGANSchema(FitSchema):
+    gen_base: int = MISSING
+    critic_base: int = MISSING
+    clip_len: int = MISSING
+    lr: float = MISSING
+    betas: list[float] = MISSING
+    n_critic: int = MISSING
+    gp_lambda: float = MISSING
+    ema_decay: float = MISSING
+
+
+@dataclass
+class EncDecSchema(FitSchema):
+    base_channels: int = MISSING
+    code_dim: int = MISSING
+    embed_dim: int = MISSING
+    residual: bool = MISSING
+    lr: float = MISSING
+
+
+@dataclass
+class TaskSequenceSchema:
+    name: str = MISSING
+    tasks: list[str] = MISSING
+    limit: int | None = MISSING
+
+
+@dataclass
+class LoggerSchema:
+    name: str = MISSING
+
+
+@dataclass
+class WandbLoggerSchema(LoggerSchema):
+    project: str = MISSING
+    entity: str | None = MISSING
+    mode: str = MISSING
+    dir: str | None = MISSING
+
+
+@dataclass
+class MethodSchema:
+    name: str = MISSING
+
+
+# config group -> option (the yaml file's stem) -> its schema, stored as /schema/<group>/<option>
+GROUP_SCHEMAS: dict[str, dict[str, type]] = {
+    "policy": {"cnn": CNNPolicySchema},
+    "replay": {"finetune": ReplaySchema, "rehearsal": ReplaySchema, "joint": ReplaySchema, "tdgr": ReplaySchema,
+               "dgr": DGRReplaySchema, "cril": CRILReplaySchema},
+    "generator": {"wgangp": WGANGPSchema, "vae": VAESchema, "mocogan": MoCoGANSchema},
+    "predictor": {"encdec": EncDecSchema},
+    "task_sequence": {"metaworld10": TaskSequenceSchema, "synthetic": TaskSequenceSchema,
+                      "imported": TaskSequenceSchema},
+    "logger": {"none": LoggerSchema, "wandb": WandbLoggerSchema},
+    "method": {m: MethodSchema for m in ("finetune", "rehearsal", "joint", "dgr", "tdgr", "cril", "cril_vae")},
+}
+
+
+def _store_schemas() -> None:
+    cs = ConfigStore.instance()
+    cs.store(name="crilx_schema", node=RootSchema)
+    for group, options in GROUP_SCHEMAS.items():
+        for option, node in options.items():
+            cs.store(group=f"schema/{group}", name=option, node=node)
+
+
+_store_schemas()
 
 
 def compose_config(overrides: list[str] | tuple[str, ...] = ()) -> DictConfig:
@@ -125,61 +265,3 @@ def tasks_of(cfg: DictConfig) -> list[str]:
     tasks = list(cfg.task_sequence.tasks)
     limit = cfg.task_sequence.get("limit")
     return tasks[:limit] if limit else tasks
-
-
-def _positive(cfg: DictConfig, key: str, allow_zero: bool = False) -> None:
-    value = OmegaConf.select(cfg, key)
-    if value is None or value < 0 or (value == 0 and not allow_zero):
-        allowed = ">= 0" if allow_zero else "> 0"
-        raise ConfigError(f"{key}={value} is invalid; allowed: a number {allowed}")
-
-
-def validate(cfg: DictConfig) -> None:
-    """Raise ConfigError on the first bad setting; called once before a run does any work."""
-    from crilx.components import check_components
-
-    if cfg.get("method") is None:
-        raise ConfigError(f"no method chosen; use +method=NAME with NAME in: {', '.join(group_options('method'))}")
-    if cfg.device not in DEVICES:
-        raise ConfigError(f"device={cfg.device} is invalid; allowed: {', '.join(DEVICES)}")
-    if cfg.device == "cuda":
-        import torch
-
-        if not torch.cuda.is_available():
-            raise ConfigError("device=cuda but no CUDA device is available; allowed here: auto, cpu")
-    for key in ("data.train_episodes", "train.steps", "train.batch_size", "train.lr", "train.curve_every"):
-        _positive(cfg, key)
-    for key in ("data.heldout_episodes", "eval.episodes", "eval.final_episodes", "threads", "data.workers", "eval.workers",
-                "data.env.settle_steps", "data.env.msaa_samples") + tuple(
-        f"budget.{k}" for k in cfg.budget
-    ):
-        _positive(cfg, key, allow_zero=True)
-    if cfg.data.env.frame_size != 64:
-        raise ConfigError(f"data.env.frame_size={cfg.data.env.frame_size} is invalid; allowed: 64 (the models' input size)")
-    if cfg.data.heldout_episodes < 1:
-        raise ConfigError("data.heldout_episodes=0 is invalid; allowed: >= 1 (held-out accuracy needs them)")
-    if cfg.data.heldout_episodes > cfg.data.train_episodes:
-        raise ConfigError(
-            f"data.heldout_episodes={cfg.data.heldout_episodes} is more than data.train_episodes="
-            f"{cfg.data.train_episodes}; allowed: 1 .. data.train_episodes"
-        )
-    if cfg.logger.get("mode") is not None and cfg.logger.mode not in ("offline", "online", "disabled"):
-        raise ConfigError(f"logger.mode={cfg.logger.mode} is invalid; allowed: offline, online, disabled")
-    limit = cfg.task_sequence.get("limit")
-    if limit is not None and limit < 1:
-        raise ConfigError(f"task_sequence.limit={limit} is invalid; allowed: null or >= 1")
-    if not tasks_of(cfg):
-        raise ConfigError("task_sequence.tasks is empty; list at least one task")
-    check_components(cfg)
-    _writable(cfg.out_root, "out_root")
-
-
-def _writable(path: str, key: str) -> None:
-    """Create the directory and write a probe file in it: permission bits alone miss read-only mounts."""
-    p = Path(path).expanduser().absolute()
-    try:
-        p.mkdir(parents=True, exist_ok=True)
-        with tempfile.NamedTemporaryFile(dir=p, prefix=".crilx-probe-"):
-            pass
-    except OSError as e:
-        raise ConfigError(f"{key}={path} is not writable ({e.strerror}); allowed: a directory you can write to") from None

@@ -19,6 +19,8 @@ import torch
 from crilx.eval.evaluator import Evaluator
 from crilx.loggers import RunLogger
 from crilx.replay.base import ReplayStrategy, StageContext
+from crilx.replay.fidelity import TaskProfile
+from crilx.replay.fidelity import measure as fidelity_of
 from crilx.stream import TaskStream
 from crilx.train.policy_trainer import PolicyTrainer
 from crilx.trajectories import Trajectories
@@ -52,6 +54,7 @@ class RunState:
     replay_stats: list[dict[str, Any]] = field(default_factory=list)
     spent: list[dict[str, Any]] = field(default_factory=list)  # per stage: what every trainable part consumed
     rollouts: list[dict[str, Any]] = field(default_factory=list)  # per stage: every episode's end and length
+    profiles: dict[int, TaskProfile] = field(default_factory=dict)  # per learned task: a few numbers of its data
     global_step: int = 0
     stages_done: int = 0
 
@@ -61,6 +64,7 @@ class RunState:
     def load_state_dict(self, state: dict[str, Any]) -> None:
         for k, v in state.items():
             setattr(self, k, v)
+        self.profiles = {int(t): TaskProfile(**p) if isinstance(p, dict) else p for t, p in self.profiles.items()}
 
 
 @dataclass
@@ -135,9 +139,16 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
         with clock("replay_generate"):
             replay = parts.strategy.before_task(ctx)
         parts.stream.record_replay(replay, parts.strategy.keeps_real_data)
+        with clock("replay_fidelity"):
+            fidelity = _fidelity(parts, state, replay, ctx.seed)
         for png in sorted(ctx.diag_dir.glob("*.png")):
             parts.logger.image(f"replay/task{stage.index + 1}/{png.stem}", png)
-        state.replay_stats.append(_replay_stats(stage.index, real, replay))
+        state.replay_stats.append({**_replay_stats(stage.index, real, replay), "fidelity": fidelity})
+        for task, f in fidelity.items():
+            parts.logger.log({"event": "replay_fidelity", "stage": stage.index,
+                              "task": parts.task_names[int(task)], **{k: v for k, v in f.items() if v is not None}})
+        for j in stage.tasks:
+            state.profiles[j] = TaskProfile.of(real.of_task(j))
         mixed = Trajectories.concat([real, replay])
 
         state.task_boundaries.append(state.global_step)
@@ -194,6 +205,15 @@ def _curve_recorder(parts: LoopParts, state: RunState, stage: Stage, steps: int)
         parts.logger.log({"event": "curve", "step": point["step"], "curve_accuracy": point["accuracy"], "loss": loss})
 
     return record
+
+
+def _fidelity(parts: LoopParts, state: RunState, replay: Trajectories, seed: int) -> dict[str, dict]:
+    """Replay fidelity per earlier task against its held-out frames (read for diagnostics only)."""
+    if replay.num_episodes == 0 or not replay.replayed:
+        return {}
+    learned = sorted(state.profiles)
+    heldout = {j: parts.stream.heldout(j, phase="diagnostics") for j in learned}
+    return fidelity_of(replay, heldout, state.profiles, seed=seed)
 
 
 def _replay_stats(stage: int, real: Trajectories, replay: Trajectories) -> dict[str, Any]:

@@ -21,7 +21,8 @@ from crilx.registry import Registry
 class RunLogger:
     """Appends one JSON object per event to metrics.jsonl; subclasses mirror events elsewhere."""
 
-    def __init__(self, run_dir: Path, **_: Any) -> None:
+    def __init__(self, run_dir: Path, cfg: DictConfig | None = None, resume_id: str | None = None) -> None:
+        """`cfg` and `resume_id` are for loggers that mirror a run elsewhere; a local log needs neither."""
         self.path = Path(run_dir) / "metrics.jsonl"
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._f = open(self.path, "a", buffering=1)
@@ -58,7 +59,6 @@ class WandbLogger(RunLogger):
         mode: str = "offline",
         dir: str | None = None,
         resume_id: str | None = None,
-        **_: Any,
     ) -> None:
         super().__init__(run_dir)
         import wandb

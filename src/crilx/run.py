@@ -18,7 +18,7 @@ import numpy as np
 import torch
 from omegaconf import DictConfig, OmegaConf
 
-from crilx.config import tasks_of, validate
+from crilx.config import tasks_of
 from crilx.continual import Budget, LoopParts, RunState, run_continual
 from crilx.data.split import split_episodes
 from crilx.eval.evaluator import Evaluator
@@ -32,6 +32,7 @@ from crilx.replay import build_replay
 from crilx.sources import source_of
 from crilx.stream import TaskStream
 from crilx.train.policy_trainer import PolicyTrainer
+from crilx.validate import validate
 from crilx.workspace import GlobalRng, RunClock, Value, Workspace, peek
 
 log = logging.getLogger(__name__)

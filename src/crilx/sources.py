@@ -3,17 +3,25 @@
 metaworld: collected with the scripted experts (once, then cached in the store);
 imported: brought in with `crilx-data import` (no simulator, so no closed-loop success);
 synthetic: drawn in code, for tests and quick checks of the loop.
+
+Beside the Meta-World source stand the helpers that turn a config into the collection specs
+it asks for, so the training run and `crilx-data collect` ask for the very same data.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import Any, Protocol
+from collections.abc import Callable, Mapping
+from typing import TYPE_CHECKING, Any, Protocol
 
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
+from crilx.config import tasks_of
 from crilx.registry import Registry
 from crilx.trajectories import Trajectories
+
+if TYPE_CHECKING:
+    from crilx.data.store import DemoSpec
+    from crilx.sim.env import EnvSettings
 
 
 class TaskSource(Protocol):
@@ -43,7 +51,7 @@ class MetaWorldSource:
         return known_tasks()
 
     def demonstrations(self, cfg: DictConfig, tasks: list[str]) -> list[Trajectories]:
-        from crilx.data.collect import collect, specs_from_config
+        from crilx.data.collect import collect
         from crilx.data.store import DemoStore
 
         specs = specs_from_config(cfg)
@@ -65,6 +73,40 @@ class MetaWorldSource:
         from crilx.experts import step_cap
 
         return step_cap(task)
+
+
+def env_settings_from(cfg_env: Mapping[str, Any] | None) -> EnvSettings:
+    """The renderer settings of `data.env` (all of them part of the data's cache key)."""
+    from crilx.sim.env import EnvSettings
+
+    if cfg_env is None:
+        return EnvSettings()
+    d = OmegaConf.to_container(cfg_env, resolve=True) if isinstance(cfg_env, DictConfig) else dict(cfg_env)
+    try:
+        return EnvSettings(**d)
+    except TypeError:
+        known = ", ".join(EnvSettings.__dataclass_fields__)
+        raise ValueError(f"data.env holds unknown settings {sorted(d)}; known: {known}") from None
+
+
+def spec_for_task(task: str, cfg: Any) -> DemoSpec:
+    """The spec of one task under the config's `data` section (train + held-out episodes)."""
+    from crilx.data.store import DemoSpec
+    from crilx.experts import make_expert
+
+    data = cfg.data
+    return DemoSpec(
+        task=task,
+        episodes=int(data.train_episodes) + int(data.heldout_episodes),
+        seed=int(data.seed),
+        env=env_settings_from(data.get("env")),
+        expert_version=str(make_expert(task).version),
+    )
+
+
+def specs_from_config(cfg: Any) -> list[DemoSpec]:
+    """The specs of the configured task sequence (after the preset's limit), in sequence order."""
+    return [spec_for_task(str(t), cfg) for t in tasks_of(cfg)]
 
 
 @SOURCES.register("imported")

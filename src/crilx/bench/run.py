@@ -125,10 +125,10 @@ def bench_predictor(steps: int, batch: int, device: torch.device, width: int) ->
 
 def bench_wgangp(steps: int, batch: int, device: torch.device, width: int) -> dict[str, Any]:
     """Critic samples/s of `fit` vs the same critic/generator schedule on tensors already in memory."""
-    from crilx.models.registry import GENERATORS
+    from crilx.models.registry import FRAME_GENERATORS
 
     data = _fake(2000)
-    gan = GENERATORS.build("wgangp", num_tasks=2, device=device, seed=0, base_channels=width)
+    gan = FRAME_GENERATORS.build("wgangp", num_tasks=2, device=device, seed=0, base_channels=width)
     gan.fit(data.frames, data.frame_task(), 2, batch)
     pipeline = _rate(steps * batch, lambda: gan.fit(data.frames, data.frame_task(), steps, batch))
     real = torch.rand(batch, 3, 64, 64, device=device) * 2 - 1
@@ -149,10 +149,10 @@ def bench_wgangp(steps: int, batch: int, device: torch.device, width: int) -> di
 def bench_cril_generation(n: int, cap: int, device: torch.device, width: int) -> dict[str, Any]:
     """Generated frames/s of CRIL's replay: generator first frames, then policy + predictor, batched."""
     from crilx.models.policy import CNNPolicy
-    from crilx.models.registry import GENERATORS, PREDICTORS
+    from crilx.models.registry import FRAME_GENERATORS, PREDICTORS
     from crilx.replay.cril import imagine
 
-    gan = GENERATORS.build("wgangp", num_tasks=2, device=device, seed=0, base_channels=width)
+    gan = FRAME_GENERATORS.build("wgangp", num_tasks=2, device=device, seed=0, base_channels=width)
     pred = PREDICTORS.build("encdec", num_tasks=2, num_actions=7, device=device, seed=0, base_channels=width)
     policy = CNNPolicy().to(device)
     with torch.no_grad():

@@ -1,7 +1,8 @@
 """`crilx-data`: check the experts, collect, import and look at demonstrations.
 
-User mistakes (an unknown task, a bad override, a malformed import) end with one line on
-stderr and exit status 2, never a traceback; `experts` exits 1 when an expert is unreliable.
+User mistakes (an unknown task, a bad override, a malformed import, a path that cannot be
+read or written) end with one line on stderr and exit status 2, never a traceback; `experts`
+exits 1 when an expert is unreliable.
 """
 
 from __future__ import annotations
@@ -19,10 +20,13 @@ class UsageError(Exception):
     """A mistake in what the user asked for; printed as one line."""
 
 
-def _compose(overrides: list[str]) -> Any:
+def _compose(args: argparse.Namespace, overrides: list[str]) -> Any:
+    """The config of these overrides; its data.root joins the paths a filesystem error is reported against."""
     from crilx.config import compose_config
 
-    return compose_config(overrides)
+    cfg = compose_config(overrides)
+    args.paths.setdefault("data.root", cfg.data.root)
+    return cfg
 
 
 def _paper_tasks() -> list[str]:
@@ -77,10 +81,11 @@ def _summary(store: Any, spec: Any) -> str:
 
 
 def cmd_collect(args: argparse.Namespace) -> int:
-    from crilx.data.collect import collect, specs_from_config
+    from crilx.data.collect import collect
     from crilx.data.store import DemoStore
+    from crilx.sources import specs_from_config
 
-    cfg = _compose(args.overrides)
+    cfg = _compose(args, args.overrides)
     name = cfg.task_sequence.get("name")
     if name != "metaworld":
         raise UsageError(f"task_sequence={name} has nothing to collect; collection is for Meta-World tasks")
@@ -100,7 +105,7 @@ def cmd_import(args: argparse.Namespace) -> int:
     from crilx.data.importers import import_source
     from crilx.data.store import DemoStore
 
-    root = args.root if args.root is not None else _compose([]).data.root
+    root = args.root if args.root is not None else _compose(args, []).data.root
     store = DemoStore(root)
     spec = import_source(Path(args.src), args.task, store)
     print(_summary(store, spec))
@@ -119,12 +124,13 @@ def _unknown_task(task: str, store: Any) -> UsageError:
 
 def cmd_show(args: argparse.Namespace) -> int:
     from crilx.config import tasks_of
-    from crilx.data.collect import collect, spec_for_task
+    from crilx.data.collect import collect
     from crilx.data.show import show
     from crilx.data.store import DemoStore
     from crilx.experts import known_tasks
+    from crilx.sources import spec_for_task
 
-    cfg = _compose(args.overrides)
+    cfg = _compose(args, args.overrides)
     store = DemoStore(cfg.data.root)
     sequence = [str(t) for t in tasks_of(cfg)] if cfg.task_sequence.get("name") == "metaworld" else []
     if args.task in sequence or (args.task in known_tasks() and args.task not in store.imported_tasks()):
@@ -200,6 +206,7 @@ def main(argv: list[str] | None = None) -> int:
     from hydra.errors import HydraException
     from omegaconf.errors import OmegaConfBaseException
 
+    from crilx.cli.errors import path_error
     from crilx.data.importers import DemoImportError
     from crilx.data.store import StoreError
     from crilx.registry import UnknownComponentError
@@ -212,8 +219,16 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"unrecognized arguments: {' '.join(stray)}")
     if extra:
         args.overrides = [*args.overrides, *extra]
+    # the paths given on this command line, by the option that gave them (data.root joins once composed)
+    args.paths = {f"--{k}" if k != "src" else "SRC": getattr(args, k, None) for k in ("src", "root", "out")}
     try:
         return int(args.func(args))
+    except OSError as e:
+        line = path_error(e, args.paths)
+        if line is None:
+            raise
+        print(f"error: {line}", file=sys.stderr)
+        return 2
     except (UsageError, UnknownComponentError, StoreError, DemoImportError) as e:
         print(f"error: {_one_line(e)}", file=sys.stderr)
         return 2

@@ -8,6 +8,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from crilx.cli.errors import path_error
 from crilx.io import atomic_write_text
 from crilx.report import DEFAULT_IDEAL_FALLBACK, NoResultsError, build_report
 
@@ -57,10 +58,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     logger = logging.getLogger("crilx.report")
     logger.addHandler(handler)
     logger.propagate = False
+    paths = {"DIR": args.dir, "--out": args.out, "--readme": args.readme}
     try:
         summary = build_report(args.dir, args.out, ideal_fallback=args.ideal_fallback)
     except NoResultsError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
+        return 1
+    except OSError as e:
+        line = path_error(e, paths)
+        if line is None:
+            raise
+        print(f"{PROG}: error: {line}", file=sys.stderr)
         return 1
     finally:
         logger.removeHandler(handler)
@@ -69,7 +77,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.readme is not None:
         try:
             update_readme(args.readme, summary.out)
-        except (OSError, ValueError) as e:
+        except OSError as e:
+            print(f"{PROG}: error: {path_error(e, paths) or e}", file=sys.stderr)
+            return 1
+        except ValueError as e:
             print(f"{PROG}: error: {e}", file=sys.stderr)
             return 1
         print(f"updated the results block of {args.readme}")

@@ -1,7 +1,8 @@
 """`crilx`: the Hydra app that runs one continual experiment per config (or a sweep of them with -m).
 
 Before Hydra starts, the overrides are composed and validated once per swept value,
-so a bad setting fails in one line, with a non-zero exit, before any run begins.
+so a bad setting fails in one line, with a non-zero exit (2), before any run begins;
+a filesystem error on out_root or data.root during a run ends the same way.
 """
 
 from __future__ import annotations
@@ -14,7 +15,9 @@ import hydra
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
-from crilx.config import CONF_DIR, ConfigError, compose_config, group_options, validate
+from crilx.cli.errors import path_error
+from crilx.config import CONF_DIR, ConfigError, compose_config, group_options
+from crilx.validate import validate
 
 log = logging.getLogger("crilx")
 
@@ -23,7 +26,9 @@ _HYDRA_FLAGS = {"-m", "--multirun", "--cfg", "-c", "--info", "-i", "--help", "-h
 
 
 def _user_overrides(argv: list[str]) -> list[str]:
-    return [a for a in argv if not a.startswith("-") and "=" in a and not a.startswith("hydra")]
+    """KEY=VALUE, +KEY=VALUE and ~KEY (a deletion: `~predictor` leaves a method without one), Hydra's own aside."""
+    return [a for a in argv if not a.startswith("-") and ("=" in a or a.startswith("~"))
+            and not a.lstrip("+~").startswith("hydra")]
 
 
 def _expand(overrides: list[str]) -> list[list[str]]:
@@ -31,7 +36,8 @@ def _expand(overrides: list[str]) -> list[list[str]]:
     from hydra.core.override_parser.overrides_parser import OverridesParser
 
     parsed = OverridesParser.create().parse_overrides(overrides)
-    first = [f"{o.get_key_element()}={next(iter(o.sweep_string_iterator())) if o.is_sweep_override() else o.get_value_element_as_str()}" for o in parsed]
+    first = [f"{o.get_key_element()}={next(iter(o.sweep_string_iterator()))}" if o.is_sweep_override()
+             else o.input_line for o in parsed]
     lists = [first]
     for i, o in enumerate(parsed):
         if o.is_sweep_override():
@@ -69,10 +75,12 @@ def _one_line(e: Exception) -> str:
     head, rest = lines[0], lines[1:]
     if rest and rest[0].startswith("Available options"):
         return f"{head}; {rest[0]} {', '.join(rest[1:])}"
+    # a typed group takes no new keys: Hydra's "use +KEY=VALUE" hint would only lead to validate's refusal
+    lines = [ln for ln in lines if not ln.startswith("To append to your config use")]
     cause = e.__cause__
     if cause is not None and str(cause).strip():
         lines.append(str(cause).strip().splitlines()[0])
-    return ": ".join(lines)
+    return ": ".join(ln.rstrip(".") for ln in lines)
 
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")
@@ -80,7 +88,14 @@ def _app(cfg: DictConfig) -> None:
     from crilx.run import train
 
     run_dir = Path(HydraConfig.get().runtime.output_dir)
-    out = train(cfg, run_dir)
+    try:
+        out = train(cfg, run_dir)
+    except OSError as e:
+        line = path_error(e, {"out_root": cfg.out_root, "data.root": cfg.data.root})
+        if line is None:
+            raise
+        print(f"crilx: error: {line}", file=sys.stderr)
+        sys.exit(2)
     acc = out["accuracy"][-1] if out["accuracy"] else []
     vals = [a for a in acc if a is not None]
     log.info("%s seed=%s done: final accuracy %.3f -> %s", out["method"], out["seed"],

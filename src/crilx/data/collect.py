@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import shutil
 import sys
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from contextlib import ExitStack
 from dataclasses import dataclass, field
@@ -209,13 +209,16 @@ def _run(
     """Collect every spec in `todo` through one pool, finishing each as soon as its attempts allow."""
     from tqdm import tqdm
 
+    from crilx.train.progress import stderr_is_terminal
+
+    live = progress and stderr_is_terminal()  # elsewhere: one line per task when it is done, not a redrawn bar
     out: dict[int, Trajectories] = {}
     cols = [_Collection(spec, i, store.partial_path(spec)) for i, spec in todo]
     for pos, c in enumerate(cols):
         c.resume()
         c.bar = tqdm(
             total=c.spec.episodes, initial=min(c.successes, c.spec.episodes), desc=c.spec.task, unit="ep",
-            position=pos, disable=not progress, file=sys.stderr, leave=True, dynamic_ncols=True,
+            position=pos, disable=not live, file=sys.stderr, leave=True, dynamic_ncols=True,
         )  # fmt: skip
     pending: dict[Future, _Collection] = {}
     depth = max(1, workers) * 2  # keep every worker busy while the parent saves a finished store
@@ -226,6 +229,9 @@ def _run(
                 if c.task_id not in out and c.kept() is not None:
                     out[c.task_id] = _finish(store, c, c.kept())
                     c.bar.close()
+                    if progress and not live:
+                        print(f"{c.spec.task}: {c.spec.episodes} episodes kept of {len(c.done)} attempts",
+                              file=sys.stderr, flush=True)
                     release(c.spec)
             open_cols = [c for c in cols if c.task_id not in out]
             if not open_cols:
@@ -304,7 +310,7 @@ def collect(
 
 
 # ---------------------------------------------------------------------------------------------
-# expert checks and specs from the training config
+# expert checks (the specs a training config asks for are made by crilx.sources.specs_from_config)
 
 
 def expert_report(
@@ -329,10 +335,10 @@ def expert_report(
     ex = _executor(workers)
     try:
         futs = [ex.submit(_check, t, env, episode_seed(seed, t, "check", k)) for t, k in jobs]
-        from tqdm import tqdm
+        from crilx.train.progress import progress_bar
 
         results = [
-            f.result() for f in tqdm(futs, desc="expert check", unit="ep", disable=not progress, file=sys.stderr)
+            f.result() for f in progress_bar(futs, "expert check", progress, unit="ep")
         ]
     finally:
         ex.shutdown(wait=True, cancel_futures=True)
@@ -350,40 +356,3 @@ def expert_report(
             }
         )
     return report
-
-
-def env_settings_from(cfg_env: Mapping[str, Any] | None) -> EnvSettings:
-    if cfg_env is None:
-        return EnvSettings()
-    from omegaconf import DictConfig, OmegaConf
-
-    d = OmegaConf.to_container(cfg_env, resolve=True) if isinstance(cfg_env, DictConfig) else dict(cfg_env)
-    try:
-        return EnvSettings(**d)
-    except TypeError:
-        known = ", ".join(EnvSettings.__dataclass_fields__)
-        raise ValueError(f"data.env holds unknown settings {sorted(d)}; known: {known}") from None
-
-
-def spec_for_task(task: str, cfg: Any) -> DemoSpec:
-    """The spec of one task under the config's `data` section (train + held-out episodes)."""
-    from crilx.experts import make_expert
-
-    data = cfg.data
-    return DemoSpec(
-        task=task,
-        episodes=int(data.train_episodes) + int(data.heldout_episodes),
-        seed=int(data.seed),
-        env=env_settings_from(data.get("env")),
-        expert_version=str(make_expert(task).version),
-    )
-
-
-def specs_from_config(cfg: Any) -> list[DemoSpec]:
-    """The specs of the configured task sequence (after the preset's limit), in sequence order.
-
-    The training run and `crilx-data collect` both call this, so they ask for the very same data.
-    """
-    from crilx.config import tasks_of
-
-    return [spec_for_task(str(t), cfg) for t in tasks_of(cfg)]

@@ -9,12 +9,12 @@ from typing import Any
 
 import numpy as np
 import torch
-from tqdm.auto import tqdm
 
 from crilx.eval.accuracy import action_accuracy
 from crilx.eval.ceiling import expert_ceiling
 from crilx.eval.success import RolloutJob, RolloutPool, WorkerSpec, eval_seeds, run_policy, save_gif
 from crilx.stream import TaskStream
+from crilx.train.progress import progress_bar
 from crilx.trajectories import Trajectories
 
 
@@ -130,7 +130,7 @@ class Evaluator:
                 self._pool = RolloutPool(self.worker_spec, self.workers)
             return self._pool.run(jobs, policy)
         return [run_policy(self._env(j), policy, self.device, job)
-                for j, job in zip(tqdm(learned, desc="rollouts", disable=not self.progress, leave=False), jobs)]
+                for j, job in zip(progress_bar(learned, "rollouts", self.progress, unit="tasks"), jobs)]
 
     def state_dict(self) -> dict[str, Any]:
         return {"expert_success": list(self.expert_success)}

@@ -6,6 +6,8 @@ float size) and convert each batch there, so that feeding never leaves the devic
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 import torch
 
@@ -36,3 +38,33 @@ def to_tensor(frames: np.ndarray, device: torch.device | str) -> torch.Tensor:
 def to_numpy(images: torch.Tensor) -> np.ndarray:
     """(N, 3, 64, 64) float tensor in [-1, 1] (any device) -> (N, 64, 64, 3) uint8 array."""
     return np.ascontiguousarray(float_to_uint8(images).cpu().numpy())
+
+
+def frames_with_tasks(
+    frames: np.ndarray, task_ids: np.ndarray, device: torch.device | str
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """A frame model's training set on the device: (N, 64, 64, 3) uint8 frames and (N,) long task ids."""
+    data = frames_to_device(frames, device)
+    tasks = torch.as_tensor(np.asarray(task_ids), dtype=torch.long, device=device)
+    if len(data) != len(tasks) or not len(data):
+        raise ValueError("need as many task ids as frames, and at least one frame")
+    return data, tasks
+
+
+def render_in_batches(
+    n: int,
+    task_id: int,
+    num_tasks: int,
+    batch: int,
+    device: torch.device,
+    render: Callable[[torch.Tensor], torch.Tensor],
+) -> np.ndarray:
+    """(n, 64, 64, 3) uint8 frames of task `task_id`, `render(task)` called on (b,) task tensors of at most `batch`."""
+    if not 0 <= task_id < num_tasks:
+        raise ValueError(f"task_id {task_id} outside 0..{num_tasks - 1}")
+    out = []
+    with torch.inference_mode():
+        for i in range(0, n, batch):
+            task = torch.full((min(batch, n - i),), task_id, dtype=torch.long, device=device)
+            out.append(to_numpy(render(task)))
+    return np.concatenate(out) if out else np.zeros((0, 64, 64, 3), np.uint8)

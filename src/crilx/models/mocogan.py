@@ -34,20 +34,18 @@ Choices, and why:
 from __future__ import annotations
 
 import copy
-import time
-from collections import defaultdict
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 
 import numpy as np
 import torch
 from torch import nn
-from tqdm.auto import tqdm
 
 from crilx.models.convert import float_to_uint8, frames_to_device, uint8_to_float
 from crilx.models.dcgan import num_bytes
 from crilx.models.mocogan_nets import MIN_CLIP_LEN, ImageCritic, VideoCritic, VideoGenerator
-from crilx.models.registry import GENERATORS
+from crilx.models.registry import TRAJECTORY_GENERATORS
+from crilx.train.fit_loop import FitLoop
 from crilx.train.guard import DivergenceGuard
 from crilx.trajectories import Trajectories
 
@@ -79,7 +77,7 @@ class MoCoGANConfig:
     render_chunk: int = 512
     """frames rendered per generator forward when sampling (bounds memory for long trajectories)"""
     snapshot_every: int = 100
-    """good updates between the divergence guard's snapshots"""
+    """good updates (critic or generator) between the divergence guard's snapshots"""
     max_retries: int = 3
     """rollbacks (each halving the learning rates) before training gives up"""
 
@@ -130,11 +128,11 @@ class EpisodeBank:
         return uint8_to_float(self.frames[self.starts[ep] + offset])
 
 
-@GENERATORS.register("mocogan")
+@TRAJECTORY_GENERATORS.register("mocogan")
 class MoCoGAN:
     """Task-conditioned video generator of whole trajectories (content code + GRU motion codes).
 
-    Built as `GENERATORS.build("mocogan", num_tasks=..., device=..., seed=..., **hyperparams)`, with
+    Built as `TRAJECTORY_GENERATORS.build("mocogan", num_tasks=..., device=..., seed=..., **hyperparams)`, with
     hyperparams the fields of `MoCoGANConfig`. `fit` continues training on every call, so a replay
     strategy calls it after each task on the new task's demonstrations mixed with generated ones.
     """
@@ -162,65 +160,50 @@ class MoCoGAN:
         self._train_rng = torch.Generator(device=self.device).manual_seed(int(train_seed))
         self._sample_rng = torch.Generator(device=self.device).manual_seed(int(sample_seed))
         self._step = 0  # critic updates so far, across fit calls
+        self.guard = DivergenceGuard(
+            "mocogan",
+            [*self._modules(), self.generator_ema],
+            [self.opt_g, self.opt_d],
+            snapshot_every=cfg.snapshot_every,
+            max_retries=cfg.max_retries,
+        )
+        self.loop = FitLoop(self.guard, cfg.log_every, reduce="mean", rate_key="clips_per_s", count="update")
 
     # -- training ---------------------------------------------------------------
-    def fit(
-        self,
-        trajs: Trajectories,
-        steps: int,
-        batch_size: int,
-        progress: bool = False,
-        log: Callable[[dict], None] | None = None,
-    ) -> dict:
+    def fit(self, trajs: Trajectories, steps: int, batch_size: int, progress: bool = False,
+            log: Callable[[dict], None] | None = None) -> dict:
         """Train `steps` critic updates (and every `n_critic`-th, a generator update) on `trajs`.
 
         Returns the means over this call of the losses (`loss_critic`, `loss_generator`), the
         critics' Wasserstein estimates and penalties, plus `clips_per_s` (real clips consumed by
-        critic updates per second of wall time, generator updates included) and `recoveries`.
+        critic updates per second of wall time, generator updates included) and `recoveries`
+        (the divergence guard's rollbacks so far: one guard serves every fit, as for the other models).
         """
         if trajs.num_episodes == 0:
             raise ValueError("fit needs at least one episode")
         if trajs.task.min() < 0 or trajs.task.max() >= self.num_tasks:
             raise ValueError(f"task ids must lie in [0, {self.num_tasks}), got {np.unique(trajs.task).tolist()}")
         bank = EpisodeBank(trajs, self.device)
-        guard = DivergenceGuard(
-            "mocogan",
-            [*self._modules(), self.generator_ema],
-            [self.opt_g, self.opt_d],
-            snapshot_every=self.cfg.snapshot_every,
-            max_retries=self.cfg.max_retries,
-        )
         for m in self._modules():
             m.train()
-        total: dict[str, list[float]] = defaultdict(list)
-        window: dict[str, list[float]] = defaultdict(list)
-        t0 = time.perf_counter()
-        for i in tqdm(range(steps), disable=not progress, desc="mocogan", leave=False):
-            metrics = self._critic_step(bank, batch_size, guard)
-            self._step += 1
-            if self._step % self.cfg.n_critic == 0:
-                metrics.update(self._generator_step(bank, batch_size, guard))
-            for k, v in metrics.items():
-                total[k].append(v)
-                window[k].append(v)
-            if log is not None and (i + 1) % self.cfg.log_every == 0:
-                log({"step": self._step, **_means(window)})
-                window.clear()
-        self._recalibrate_ema(bank, batch_size)
-        seconds = time.perf_counter() - t0
-        return {
-            "steps": steps,
-            **_means(total),
-            "seconds": seconds,
-            "clips_per_s": steps * self._clips(batch_size) / seconds if seconds > 0 else float("nan"),
-            "recoveries": len(guard.recoveries),
-        }
+        return self.loop.run(
+            lambda step: self._train_step(bank, batch_size), steps, self._clips(batch_size), progress=progress, log=log,
+            finish=lambda: self._recalibrate_ema(bank, batch_size), first_step=self._step,
+        )
+
+    def _train_step(self, bank: EpisodeBank, batch: int) -> dict[str, float]:
+        """A critic update and, every `n_critic`-th step (rolled back or not), a generator update."""
+        metrics = self._critic_step(bank, batch)
+        self._step += 1
+        if self._step % self.cfg.n_critic == 0:
+            metrics.update(self._generator_step(bank, batch))
+        return metrics
 
     def _clips(self, batch: int) -> int:
         """Clips per step: `batch` counts frames, so a step scores as many real frames as a frame GAN's."""
         return max(1, batch // self.cfg.clip_len)
 
-    def _critic_step(self, bank: EpisodeBank, batch: int, guard: DivergenceGuard) -> dict[str, float]:
+    def _critic_step(self, bank: EpisodeBank, batch: int) -> dict[str, float]:
         rng, t = self._train_rng, self.cfg.clip_len
         ep = bank.episodes(self._clips(batch), rng)
         task = bank.task[ep]
@@ -231,12 +214,9 @@ class MoCoGAN:
         w_img, gp_img = self._critic_terms(self.image_critic, real_frames, fake_frames, frame_task)
         w_vid, gp_vid = self._critic_terms(self.video_critic, real_clips, fake_clips, task)
         loss = -(w_img + w_vid) + self.cfg.gp_lambda * (gp_img + gp_vid)
-        if not guard.check(loss, self._step):
+        if not self.loop.update(loss, self.opt_d, self._step):
             return {}
-        self.opt_d.zero_grad(set_to_none=True)
-        loss.backward()
-        self.opt_d.step()
-        guard.step_done(self._step)
+        self.loop.done(self._step)
         parts = {
             "loss_critic": loss,
             "wdist_image": w_img,
@@ -246,7 +226,7 @@ class MoCoGAN:
         }
         return {k: float(v.detach()) for k, v in parts.items()}
 
-    def _generator_step(self, bank: EpisodeBank, batch: int, guard: DivergenceGuard) -> dict[str, float]:
+    def _generator_step(self, bank: EpisodeBank, batch: int) -> dict[str, float]:
         rng = self._train_rng
         task = bank.task[bank.episodes(self._clips(batch), rng)]
         critics = [self.image_critic, self.video_critic]
@@ -256,15 +236,12 @@ class MoCoGAN:
             frame_task = task.repeat_interleave(self.cfg.clip_len)
             loss = -(self.image_critic(_frames_of(fake_clips), frame_task).mean()
                      + self.video_critic(fake_clips, task).mean())
-            if not guard.check(loss, self._step):
+            if not self.loop.update(loss, self.opt_g, self._step):
                 return {}
-            self.opt_g.zero_grad(set_to_none=True)
-            loss.backward()
-            self.opt_g.step()
         finally:
             _requires_grad(critics, True)
         self._update_ema()
-        guard.step_done(self._step)
+        self.loop.done(self._step)
         return {"loss_generator": float(loss.detach())}
 
     def _update_ema(self) -> None:
@@ -376,6 +353,7 @@ class MoCoGAN:
         self._train_rng.set_state(state["train_rng"].cpu())
         self._sample_rng.set_state(state["sample_rng"].cpu())
         self._step = int(state["step"])
+        self.guard.snapshot()
 
     def memory_bytes(self) -> int:
         """Bytes kept between tasks, by the rule every generator follows: the generator, its EMA copy and the
@@ -396,7 +374,3 @@ def _requires_grad(modules: list[nn.Module], flag: bool) -> None:
     for m in modules:
         for p in m.parameters():
             p.requires_grad_(flag)
-
-
-def _means(values: dict[str, list[float]]) -> dict[str, float]:
-    return {k: float(np.mean(v)) for k, v in values.items() if v}

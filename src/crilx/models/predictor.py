@@ -20,18 +20,19 @@ learns several times slower here.
 
 from __future__ import annotations
 
-import time
 from collections.abc import Sequence
+from functools import partial
 
 import numpy as np
 import torch
 from torch import nn
-from tqdm.auto import tqdm
 
 from crilx.models.convert import frames_to_device, to_tensor, uint8_to_float
 from crilx.models.dcgan import DCGANDecoder, DCGANEncoder, make_generator, num_bytes, one_hot, seeded
 from crilx.models.registry import PREDICTORS, LogFn
+from crilx.train.fit_loop import FitLoop
 from crilx.train.guard import DivergenceGuard
+from crilx.train.state import Checkpointed
 from crilx.trajectories import Trajectories
 
 
@@ -69,49 +70,31 @@ class EncoderDecoder(nn.Module):
 
 
 @PREDICTORS.register("encdec")
-class EncDecPredictor:
+class EncDecPredictor(Checkpointed):
     """The next-frame-predictor role (see `crilx.models.registry.NextFramePredictor`)."""
 
     def __init__(
-        self,
-        num_tasks: int,
-        device: torch.device | str,
-        seed: int,
-        num_actions: int = 7,
-        base_channels: int = 64,
-        code_dim: int = 64,
-        embed_dim: int = 64,
-        norm: str = "batch",
-        residual: bool = True,
-        lr: float = 2e-4,
-        betas: Sequence[float] = (0.9, 0.999),
-        eval_batch: int = 256,
-        snapshot_every: int = 100,
-        log_every: int = 50,
+        self, num_tasks: int, device: torch.device | str, seed: int,  # what the registry passes every component
+        num_actions: int = 7,  # the policy's discrete actions
+        base_channels: int = 64, code_dim: int = 64, embed_dim: int = 64, norm: str = "batch", residual: bool = True,
+        lr: float = 2e-4, betas: Sequence[float] = (0.9, 0.999),  # optimiser
+        eval_batch: int = 256,  # open-loop rollouts
+        snapshot_every: int = 100, log_every: int = 50,  # the fit loop's: guard snapshots, log records
     ) -> None:
         self.num_tasks, self.num_actions = num_tasks, num_actions
         self.device = torch.device(device)
         self.eval_batch = eval_batch
-        self.log_every = log_every
         self.net = seeded(
             seed, lambda: EncoderDecoder(num_tasks, num_actions, base_channels, code_dim, embed_dim, norm, residual)
         ).to(self.device)
         self.opt = torch.optim.Adam(self.net.parameters(), lr=lr, betas=(float(betas[0]), float(betas[1])))
         self.rng = make_generator(self.device, seed)
         self.guard = DivergenceGuard("encdec", [self.net], [self.opt], snapshot_every=snapshot_every)
+        self.loop = FitLoop(self.guard, log_every)
 
     # -- training --------------------------------------------------------------
-    def fit(
-        self,
-        src: np.ndarray,
-        actions: np.ndarray,
-        dst: np.ndarray,
-        task_ids: np.ndarray,
-        steps: int,
-        batch_size: int,
-        progress: bool = False,
-        log: LogFn | None = None,
-    ) -> dict:
+    def fit(self, src: np.ndarray, actions: np.ndarray, dst: np.ndarray, task_ids: np.ndarray, steps: int,
+            batch_size: int, progress: bool = False, log: LogFn | None = None) -> dict:
         """`steps` updates on transitions: src/dst (M, 64, 64, 3) uint8, actions (M,), task_ids (M,).
 
         The summary's `mse` is on [-1, 1] pixels (the training loss); `copy_mse` is what
@@ -123,30 +106,20 @@ class EncDecPredictor:
         if not (len(x_all) == len(y_all) == len(a_all) == len(t_all)) or not len(x_all):
             raise ValueError("src, actions, dst and task_ids must have the same, non-zero length")
         self.net.train()
-        self.guard.snapshot()
-        start = time.perf_counter()
-        last: dict[str, torch.Tensor] = {}
-        for step in tqdm(range(steps), disable=not progress, desc="encdec", leave=False):
-            idx = torch.randint(len(x_all), (batch_size,), generator=self.rng, device=self.device)
-            x, y = uint8_to_float(x_all[idx]), uint8_to_float(y_all[idx])
-            loss = (self.net(x, a_all[idx], t_all[idx]) - y).pow(2).mean()
-            if not self.guard.check(loss, step):
-                continue
-            self.opt.zero_grad(set_to_none=True)
-            loss.backward()
-            self.opt.step()
-            self.guard.step_done(step)
-            if log is not None and (step + 1) % self.log_every == 0:
-                log({"step": step + 1, "mse": float(loss)})
-            last = {"mse": loss.detach(), "copy_mse": (x - y).pow(2).mean()}
-        seconds = time.perf_counter() - start
-        return {
-            **{k: float(v) for k, v in last.items()},
-            "steps": steps,
-            "seconds": seconds,
-            "samples_per_s": steps * batch_size / max(seconds, 1e-9),
-            "recoveries": len(self.guard.recoveries),
-        }
+        step = partial(self._train_step, x_all, a_all, y_all, t_all, batch_size)
+        return self.loop.run(step, steps, batch_size, progress=progress, log=log)
+
+    def _train_step(
+        self, x_all: torch.Tensor, a_all: torch.Tensor, y_all: torch.Tensor, t_all: torch.Tensor, batch_size: int,
+        step: int,
+    ) -> dict[str, torch.Tensor] | None:
+        """One MSE update on a batch of transitions drawn uniformly; None when the guard rolled back."""
+        idx = torch.randint(len(x_all), (batch_size,), generator=self.rng, device=self.device)
+        x, y = uint8_to_float(x_all[idx]), uint8_to_float(y_all[idx])
+        loss = (self.net(x, a_all[idx], t_all[idx]) - y).pow(2).mean()
+        if not self.loop.update(loss, self.opt):
+            return None
+        return {"mse": loss.detach(), "copy_mse": (x - y).pow(2).mean()}
 
     # -- use ---------------------------------------------------------------------
     def step(self, frames: torch.Tensor, actions: torch.Tensor, task_ids: torch.Tensor) -> torch.Tensor:
@@ -202,14 +175,8 @@ class EncDecPredictor:
                 sums[t][2] += int(alive.sum())
 
     # -- state -----------------------------------------------------------------
-    def state_dict(self) -> dict:
-        return {"net": self.net.state_dict(), "opt": self.opt.state_dict(), "rng": self.rng.get_state()}
-
-    def load_state_dict(self, state: dict) -> None:
-        self.net.load_state_dict(state["net"])
-        self.opt.load_state_dict(state["opt"])
-        self.rng.set_state(state["rng"])
-        self.guard.snapshot()
+    def _parts(self) -> dict:
+        return {"net": self.net, "opt": self.opt, "rng": self.rng}
 
     def memory_bytes(self) -> int:
         return num_bytes(self.net)

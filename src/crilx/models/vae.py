@@ -21,18 +21,19 @@ decoder uses.
 
 from __future__ import annotations
 
-import time
 from collections.abc import Sequence
+from functools import partial
 
 import numpy as np
 import torch
 from torch import nn
-from tqdm.auto import tqdm
 
-from crilx.models.convert import frames_to_device, to_numpy, uint8_to_float
+from crilx.models.convert import frames_with_tasks, render_in_batches, uint8_to_float
 from crilx.models.dcgan import DCGANDecoder, DCGANEncoder, dcgan_initialised, make_generator, num_bytes, one_hot, seeded
-from crilx.models.registry import GENERATORS, LogFn
+from crilx.models.registry import FRAME_GENERATORS, LogFn
+from crilx.train.fit_loop import FitLoop
 from crilx.train.guard import DivergenceGuard
+from crilx.train.state import Checkpointed
 
 
 class ConditionalVAENet(nn.Module):
@@ -64,25 +65,17 @@ class ConditionalVAENet(nn.Module):
         return self.decoder(torch.cat([z, one_hot(task, self.num_tasks)], 1))
 
 
-@GENERATORS.register("vae")
-class ConditionalVAE:
+@FRAME_GENERATORS.register("vae")
+class ConditionalVAE(Checkpointed):
     """The frame-generator role (see `crilx.models.registry.FrameGenerator`) filled by a conditional VAE."""
 
     def __init__(
-        self,
-        num_tasks: int,
-        device: torch.device | str,
-        seed: int,
-        z_dim: int = 64,
-        base_channels: int = 64,
-        sigma: float = 0.1,
-        beta: float = 1.0,
-        prior_momentum: float = 0.05,
-        lr: float = 1e-3,
-        betas: Sequence[float] = (0.9, 0.999),
-        sample_batch: int = 256,
-        snapshot_every: int = 100,
-        log_every: int = 50,
+        self, num_tasks: int, device: torch.device | str, seed: int,  # what the registry passes every component
+        z_dim: int = 64, base_channels: int = 64,  # networks
+        sigma: float = 0.1, beta: float = 1.0, prior_momentum: float = 0.05,  # loss and prior
+        lr: float = 1e-3, betas: Sequence[float] = (0.9, 0.999),  # optimiser
+        sample_batch: int = 256,  # sampling
+        snapshot_every: int = 100, log_every: int = 50,  # the fit loop's: guard snapshots, log records
     ) -> None:
         self.num_tasks = num_tasks
         self.device = torch.device(device)
@@ -91,7 +84,6 @@ class ConditionalVAE:
         self.beta = beta
         self.prior_momentum = prior_momentum
         self.sample_batch = sample_batch
-        self.log_every = log_every
         self.net = seeded(seed, lambda: dcgan_initialised(ConditionalVAENet(z_dim, num_tasks, base_channels))).to(
             self.device
         )
@@ -99,83 +91,45 @@ class ConditionalVAE:
         self.rng = make_generator(self.device, seed)
         self.sample_rng = make_generator(self.device, seed + 1)
         self.guard = DivergenceGuard("vae", [self.net], [self.opt], snapshot_every=snapshot_every)
+        self.loop = FitLoop(self.guard, log_every)
 
-    def fit(
-        self,
-        frames: np.ndarray,
-        task_ids: np.ndarray,
-        steps: int,
-        batch_size: int,
-        progress: bool = False,
-        log: LogFn | None = None,
-    ) -> dict:
+    def fit(self, frames: np.ndarray, task_ids: np.ndarray, steps: int, batch_size: int,
+            progress: bool = False, log: LogFn | None = None) -> dict:
         """`steps` updates on frames (N, 64, 64, 3) uint8 with task_ids (N,)."""
-        data = frames_to_device(frames, self.device)
-        tasks = torch.as_tensor(np.asarray(task_ids), dtype=torch.long, device=self.device)
-        if len(data) != len(tasks) or not len(data):
-            raise ValueError("need as many task ids as frames, and at least one frame")
+        data, tasks = frames_with_tasks(frames, task_ids, self.device)
         self.net.train()
-        self.guard.snapshot()
-        start = time.perf_counter()
-        last: dict[str, torch.Tensor] = {}
-        for step in tqdm(range(steps), disable=not progress, desc="vae", leave=False):
-            idx = torch.randint(len(data), (batch_size,), generator=self.rng, device=self.device)
-            x, task = uint8_to_float(data[idx]), tasks[idx]
-            mu, logvar = self.net.encode(x, task)
-            z = mu + torch.randn(mu.shape, generator=self.rng, device=self.device) * (0.5 * logvar).exp()
-            recon = self.net.decode(z, task)
-            sse = (recon - x).pow(2).flatten(1).sum(1).mean()
-            self.net.update_prior(mu.detach(), task, self.prior_momentum)
-            prior = self.net.prior_mean[task]
-            kl = 0.5 * ((mu - prior).pow(2) + logvar.exp() - 1.0 - logvar).sum(1).mean()
-            loss = self.recon_weight * sse + self.beta * kl
-            if not self.guard.check(loss, step):
-                continue
-            self.opt.zero_grad(set_to_none=True)
-            loss.backward()
-            self.opt.step()
-            self.guard.step_done(step)
-            last = {"loss": loss.detach(), "recon_mse": sse.detach() / x[0].numel(), "kl": kl.detach()}
-            if log is not None and (step + 1) % self.log_every == 0:
-                log({"step": step + 1, **{k: float(v) for k, v in last.items()}})
-        seconds = time.perf_counter() - start
-        return {
-            **{k: float(v) for k, v in last.items()},
-            "steps": steps,
-            "seconds": seconds,
-            "samples_per_s": steps * batch_size / max(seconds, 1e-9),
-            "recoveries": len(self.guard.recoveries),
-        }
+        step = partial(self._train_step, data, tasks, batch_size)
+        return self.loop.run(step, steps, batch_size, progress=progress, log=log)
+
+    def _train_step(
+        self, data: torch.Tensor, tasks: torch.Tensor, batch_size: int, step: int
+    ) -> dict[str, torch.Tensor] | None:
+        """One update on a batch drawn uniformly; the task priors follow its posterior means. None if rolled back."""
+        idx = torch.randint(len(data), (batch_size,), generator=self.rng, device=self.device)
+        x, task = uint8_to_float(data[idx]), tasks[idx]
+        mu, logvar = self.net.encode(x, task)
+        z = mu + torch.randn(mu.shape, generator=self.rng, device=self.device) * (0.5 * logvar).exp()
+        recon = self.net.decode(z, task)
+        sse = (recon - x).pow(2).flatten(1).sum(1).mean()
+        self.net.update_prior(mu.detach(), task, self.prior_momentum)
+        prior = self.net.prior_mean[task]
+        kl = 0.5 * ((mu - prior).pow(2) + logvar.exp() - 1.0 - logvar).sum(1).mean()
+        loss = self.recon_weight * sse + self.beta * kl
+        if not self.loop.update(loss, self.opt):
+            return None
+        return {"loss": loss.detach(), "recon_mse": sse.detach() / x[0].numel(), "kl": kl.detach()}
 
     def sample(self, n: int, task_id: int) -> np.ndarray:
         """(n, 64, 64, 3) uint8: decoder means of draws from task `task_id`'s prior, `sample_batch` at a time."""
-        if not 0 <= task_id < self.num_tasks:
-            raise ValueError(f"task_id {task_id} outside 0..{self.num_tasks - 1}")
         self.net.eval()
-        out = []
-        with torch.inference_mode():
-            for i in range(0, n, self.sample_batch):
-                b = min(self.sample_batch, n - i)
-                task = torch.full((b,), task_id, dtype=torch.long, device=self.device)
-                noise = torch.randn(b, self.z_dim, generator=self.sample_rng, device=self.device)
-                z = self.net.prior_mean[task] + noise
-                out.append(to_numpy(self.net.decode(z, task)))
-        return np.concatenate(out) if out else np.zeros((0, 64, 64, 3), np.uint8)
+        return render_in_batches(n, task_id, self.num_tasks, self.sample_batch, self.device, self._render)
 
-    def state_dict(self) -> dict:
-        return {
-            "net": self.net.state_dict(),
-            "opt": self.opt.state_dict(),
-            "rng": self.rng.get_state(),
-            "sample_rng": self.sample_rng.get_state(),
-        }
+    def _render(self, task: torch.Tensor) -> torch.Tensor:
+        noise = torch.randn(len(task), self.z_dim, generator=self.sample_rng, device=self.device)
+        return self.net.decode(self.net.prior_mean[task] + noise, task)
 
-    def load_state_dict(self, state: dict) -> None:
-        self.net.load_state_dict(state["net"])
-        self.opt.load_state_dict(state["opt"])
-        self.rng.set_state(state["rng"])
-        self.sample_rng.set_state(state["sample_rng"])
-        self.guard.snapshot()
+    def _parts(self) -> dict:
+        return {"net": self.net, "opt": self.opt, "rng": self.rng, "sample_rng": self.sample_rng}
 
     def memory_bytes(self) -> int:
         """Encoder and decoder (the encoder is kept to go on training after a task)."""

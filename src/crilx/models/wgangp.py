@@ -26,18 +26,19 @@ n_critic = 5, lr 2e-4):
 from __future__ import annotations
 
 import copy
-import time
 from collections.abc import Sequence
+from functools import partial
 
 import numpy as np
 import torch
 from torch import nn
-from tqdm.auto import tqdm
 
-from crilx.models.convert import frames_to_device, to_numpy, uint8_to_float
+from crilx.models.convert import frames_with_tasks, render_in_batches, uint8_to_float
 from crilx.models.dcgan import DCGANDecoder, DCGANEncoder, dcgan_initialised, make_generator, num_bytes, one_hot, seeded
-from crilx.models.registry import GENERATORS, LogFn
+from crilx.models.registry import FRAME_GENERATORS, LogFn
+from crilx.train.fit_loop import FitLoop
 from crilx.train.guard import DivergenceGuard
+from crilx.train.state import Checkpointed
 
 
 class ConditionalGenerator(nn.Module):
@@ -79,28 +80,18 @@ class ConditionalCritic(nn.Module):
         return score
 
 
-@GENERATORS.register("wgangp")
-class WGANGP:
+@FRAME_GENERATORS.register("wgangp")
+class WGANGP(Checkpointed):
     """The frame-generator role (see `crilx.models.registry.FrameGenerator`) filled by a conditional WGAN-GP."""
 
     def __init__(
-        self,
-        num_tasks: int,
-        device: torch.device | str,
-        seed: int,
-        z_dim: int = 100,
-        base_channels: int = 64,
-        lambda_gp: float = 10.0,
-        n_critic: int = 5,
-        lr: float = 2e-4,
-        betas: Sequence[float] = (0.0, 0.9),
-        critic_norm: str = "layer",
-        conditioning: str = "projection",
-        ema_decay: float = 0.999,
-        bn_recalibration_batches: int = 8,
-        sample_batch: int = 256,
-        snapshot_every: int = 100,
-        log_every: int = 50,
+        self, num_tasks: int, device: torch.device | str, seed: int,  # what the registry passes every component
+        z_dim: int = 100, base_channels: int = 64,  # networks
+        lambda_gp: float = 10.0, n_critic: int = 5,  # loss
+        lr: float = 2e-4, betas: Sequence[float] = (0.0, 0.9),  # optimiser
+        critic_norm: str = "layer", conditioning: str = "projection",  # critic
+        ema_decay: float = 0.999, bn_recalibration_batches: int = 8, sample_batch: int = 256,  # averaged copy, sampling
+        snapshot_every: int = 100, log_every: int = 50,  # the fit loop's: guard snapshots, log records
     ) -> None:
         self.num_tasks = num_tasks
         self.device = torch.device(device)
@@ -110,7 +101,6 @@ class WGANGP:
         self.ema_decay = ema_decay
         self.bn_recalibration_batches = bn_recalibration_batches
         self.sample_batch = sample_batch
-        self.log_every = log_every
         self.gen = seeded(seed, lambda: dcgan_initialised(ConditionalGenerator(z_dim, num_tasks, base_channels))).to(
             self.device
         )
@@ -129,54 +119,34 @@ class WGANGP:
         self.guard = DivergenceGuard(
             "wgangp", [self.gen, self.critic, self.gen_ema], [self.opt_g, self.opt_d], snapshot_every=snapshot_every
         )
+        self.loop = FitLoop(self.guard, log_every, rate_key="critic_samples_per_s")
 
     # -- training --------------------------------------------------------------
-    def fit(
-        self,
-        frames: np.ndarray,
-        task_ids: np.ndarray,
-        steps: int,
-        batch_size: int,
-        progress: bool = False,
-        log: LogFn | None = None,
-    ) -> dict:
+    def fit(self, frames: np.ndarray, task_ids: np.ndarray, steps: int, batch_size: int,
+            progress: bool = False, log: LogFn | None = None) -> dict:
         """`steps` critic updates on frames (N, 64, 64, 3) uint8 with task_ids (N,); see the module docstring."""
-        data = frames_to_device(frames, self.device)
-        tasks = torch.as_tensor(np.asarray(task_ids), dtype=torch.long, device=self.device)
-        if len(data) != len(tasks) or not len(data):
-            raise ValueError("need as many task ids as frames, and at least one frame")
+        data, tasks = frames_with_tasks(frames, task_ids, self.device)
         self.gen.train()
         self.critic.train()
-        self.guard.snapshot()
-        start = time.perf_counter()
-        last: dict[str, torch.Tensor] = {}
-        for step in tqdm(range(steps), disable=not progress, desc="wgangp", leave=False):
-            idx = torch.randint(len(data), (batch_size,), generator=self.rng, device=self.device)
-            stats = self._critic_step(uint8_to_float(data[idx]), tasks[idx], step)
-            if stats is None:
-                continue
-            last.update(stats)
-            self.critic_steps += 1
-            if self.critic_steps % self.n_critic == 0:
-                idx = torch.randint(len(data), (batch_size,), generator=self.rng, device=self.device)
-                g_stats = self._generator_step(tasks[idx], step)
-                if g_stats is None:
-                    continue
-                last.update(g_stats)
-            self.guard.step_done(step)
-            if log is not None and (step + 1) % self.log_every == 0:
-                log({"step": step + 1, **{k: float(v) for k, v in last.items()}})
-        self._recalibrate_ema(tasks, batch_size)
-        seconds = time.perf_counter() - start
-        return {
-            **{k: float(v) for k, v in last.items()},
-            "critic_steps": steps,
-            "seconds": seconds,
-            "critic_samples_per_s": steps * batch_size / max(seconds, 1e-9),
-            "recoveries": len(self.guard.recoveries),
-        }
+        finish = partial(self._recalibrate_ema, tasks, batch_size)
+        step = partial(self._train_step, data, tasks, batch_size)
+        return self.loop.run(step, steps, batch_size, progress=progress, log=log, finish=finish)
 
-    def _critic_step(self, real: torch.Tensor, task: torch.Tensor, step: int) -> dict[str, torch.Tensor] | None:
+    def _train_step(
+        self, data: torch.Tensor, tasks: torch.Tensor, batch_size: int, step: int
+    ) -> dict[str, torch.Tensor] | None:
+        """A critic update and, every `n_critic`-th good one, a generator update (each on its own batch)."""
+        idx = self._draw(len(data), batch_size)
+        stats = self._critic_step(uint8_to_float(data[idx]), tasks[idx])
+        if stats is None:
+            return None
+        self.critic_steps += 1
+        if self.critic_steps % self.n_critic == 0:
+            g_stats = self._generator_step(tasks[self._draw(len(data), batch_size)])
+            return stats if g_stats is None else {**stats, **g_stats}
+        return stats
+
+    def _critic_step(self, real: torch.Tensor, task: torch.Tensor) -> dict[str, torch.Tensor] | None:
         """One critic update; real (B, 3, 64, 64), task (B,). None when the guard rolled back."""
         b = len(real)
         with torch.no_grad():
@@ -189,22 +159,16 @@ class WGANGP:
         gp = (grad.flatten(1).norm(2, dim=1) - 1).pow(2).mean()
         distance = s_real.mean() - s_fake.mean()
         loss = -distance + self.lambda_gp * gp
-        if not self.guard.check(loss, step):
+        if not self.loop.update(loss, self.opt_d):
             return None
-        self.opt_d.zero_grad(set_to_none=True)
-        loss.backward()
-        self.opt_d.step()
         return {"loss_d": loss.detach(), "wasserstein": distance.detach(), "gp": gp.detach()}
 
-    def _generator_step(self, task: torch.Tensor, step: int) -> dict[str, torch.Tensor] | None:
+    def _generator_step(self, task: torch.Tensor) -> dict[str, torch.Tensor] | None:
         self.critic.requires_grad_(False)
         loss = -self.critic(self.gen(self._noise(len(task), self.rng), task), task).mean()
         self.critic.requires_grad_(True)
-        if not self.guard.check(loss, step):
+        if not self.loop.update(loss, self.opt_g):
             return None
-        self.opt_g.zero_grad(set_to_none=True)
-        loss.backward()
-        self.opt_g.step()
         self.generator_steps += 1
         self._update_ema()
         return {"loss_g": loss.detach()}
@@ -225,11 +189,15 @@ class WGANGP:
             m.momentum = None  # cumulative average over the recalibration batches
         self.gen_ema.train()
         for _ in range(self.bn_recalibration_batches):
-            idx = torch.randint(len(tasks), (batch_size,), generator=self.rng, device=self.device)
-            self.gen_ema(self._noise(batch_size, self.rng), tasks[idx])
+            task = tasks[self._draw(len(tasks), batch_size)]  # indices before noise: the stream's order
+            self.gen_ema(self._noise(batch_size, self.rng), task)
         for m in bns:
             m.momentum = 0.1
         self.gen_ema.eval()
+
+    def _draw(self, n: int, batch_size: int) -> torch.Tensor:
+        """(batch_size,) indices into n training frames, from the training stream."""
+        return torch.randint(n, (batch_size,), generator=self.rng, device=self.device)
 
     def _noise(self, n: int, rng: torch.Generator) -> torch.Tensor:
         return torch.randn(n, self.z_dim, generator=rng, device=self.device)
@@ -237,41 +205,23 @@ class WGANGP:
     # -- sampling --------------------------------------------------------------
     def sample(self, n: int, task_id: int) -> np.ndarray:
         """(n, 64, 64, 3) uint8 frames of task `task_id`, from the averaged generator, `sample_batch` at a time."""
-        if not 0 <= task_id < self.num_tasks:
-            raise ValueError(f"task_id {task_id} outside 0..{self.num_tasks - 1}")
-        out = []
-        with torch.inference_mode():
-            for i in range(0, n, self.sample_batch):
-                b = min(self.sample_batch, n - i)
-                task = torch.full((b,), task_id, dtype=torch.long, device=self.device)
-                out.append(to_numpy(self.gen_ema(self._noise(b, self.sample_rng), task)))
-        return np.concatenate(out) if out else np.zeros((0, 64, 64, 3), np.uint8)
+        return render_in_batches(n, task_id, self.num_tasks, self.sample_batch, self.device, self._render)
+
+    def _render(self, task: torch.Tensor) -> torch.Tensor:
+        return self.gen_ema(self._noise(len(task), self.sample_rng), task)
 
     # -- state -----------------------------------------------------------------
     def state_dict(self) -> dict:
-        return {
-            "gen": self.gen.state_dict(),
-            "gen_ema": self.gen_ema.state_dict(),
-            "critic": self.critic.state_dict(),
-            "opt_g": self.opt_g.state_dict(),
-            "opt_d": self.opt_d.state_dict(),
-            "rng": self.rng.get_state(),
-            "sample_rng": self.sample_rng.get_state(),
-            "critic_steps": self.critic_steps,
-            "generator_steps": self.generator_steps,
-        }
+        return {**super().state_dict(), "critic_steps": self.critic_steps, "generator_steps": self.generator_steps}
 
     def load_state_dict(self, state: dict) -> None:
-        self.gen.load_state_dict(state["gen"])
-        self.gen_ema.load_state_dict(state["gen_ema"])
-        self.critic.load_state_dict(state["critic"])
-        self.opt_g.load_state_dict(state["opt_g"])
-        self.opt_d.load_state_dict(state["opt_d"])
-        self.rng.set_state(state["rng"])
-        self.sample_rng.set_state(state["sample_rng"])
         self.critic_steps = int(state["critic_steps"])
         self.generator_steps = int(state["generator_steps"])
-        self.guard.snapshot()
+        super().load_state_dict(state)
+
+    def _parts(self) -> dict:
+        return {"gen": self.gen, "gen_ema": self.gen_ema, "critic": self.critic, "opt_g": self.opt_g,
+                "opt_d": self.opt_d, "rng": self.rng, "sample_rng": self.sample_rng}
 
     def memory_bytes(self) -> int:
         """Generator, averaged generator and critic (all three are needed to go on training after a task)."""

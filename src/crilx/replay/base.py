@@ -3,7 +3,12 @@
 A strategy hands the loop labelled replay of earlier tasks *before* task t is
 trained, and updates its own models (generator, predictor, buffer) *after*, on
 the mix of task t's real data and that replay. The loop never asks which
-strategy it has; what differs between methods is declared here as data.
+strategy it has; what differs between methods is declared here as data, and
+each strategy class declares the roles of the models it builds (`needs`), which
+`crilx.validate` holds against the chosen generator and predictor before any work.
+
+A strategy is built as `cls(cfg=..., num_tasks=..., device=..., seed=..., **settings)`, with
+settings the keys of its `conf/replay/NAME.yaml` other than `name` (typed by its schema).
 """
 
 from __future__ import annotations
@@ -14,8 +19,9 @@ from pathlib import Path
 from typing import Any, Protocol
 
 import torch
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
+from crilx.models.registry import Role
 from crilx.registry import Registry
 from crilx.trajectories import Trajectories
 
@@ -46,6 +52,7 @@ class StageContext:
 
 
 class ReplayStrategy(Protocol):
+    needs: tuple[Role, ...]  # the roles of the models it builds, at most one per config group (generator, predictor)
     keeps_real_data: bool  # it stores real demonstrations between stages (rehearsal, joint)
     offline: bool  # one stage over all tasks at once instead of one stage per task
 
@@ -67,4 +74,5 @@ REPLAYS: Registry[Callable[..., ReplayStrategy]] = Registry("replay")
 
 
 def build_replay(cfg: DictConfig, num_tasks: int, device: torch.device, seed: int) -> ReplayStrategy:
-    return REPLAYS.build(cfg.replay.name, cfg=cfg, num_tasks=num_tasks, device=device, seed=seed)
+    settings = {k: v for k, v in OmegaConf.to_container(cfg.replay, resolve=True).items() if k != "name"}
+    return REPLAYS.build(cfg.replay.name, cfg=cfg, num_tasks=num_tasks, device=device, seed=seed, **settings)

@@ -13,10 +13,11 @@ import numpy as np
 import torch
 
 from crilx.models.convert import float_to_uint8, to_tensor
+from crilx.models.registry import FRAME_GENERATOR, PREDICTOR
 from crilx.replay.base import REPLAYS, StageContext
 from crilx.replay.diagnostics import save_json, save_replay_diagnostics
-from crilx.replay.generative import build_generator, build_predictor
-from crilx.sim.actions import STOP
+from crilx.replay.generative import build_part
+from crilx.sim.actions import NUM_ACTIONS, STOP
 from crilx.trajectories import Trajectories
 
 
@@ -54,15 +55,16 @@ def imagine(
 
 @REPLAYS.register("cril")
 class CRIL:
+    needs = (FRAME_GENERATOR, PREDICTOR)
     keeps_real_data = False
     offline = False
 
-    def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int, length_margin: float = 1.0,
-                 **_: Any) -> None:
+    def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int, length_margin: float) -> None:
         self.device = device
-        self.generator, self.gen_budget = build_generator(cfg, num_tasks, device, seed)
-        self.predictor, self.pred_budget = build_predictor(cfg, num_tasks, device, seed + 7)
-        self.length_margin = float(cfg.replay.get("length_margin", length_margin))
+        self.generator, self.gen_budget = build_part(cfg, FRAME_GENERATOR, num_tasks, device, seed)
+        self.predictor, self.pred_budget = build_part(cfg, PREDICTOR, num_tasks, device, seed + 7,
+                                                      num_actions=NUM_ACTIONS)
+        self.length_margin = float(length_margin)
         self.caps: dict[int, int] = {}  # per learned task: the longest demonstration, the rollout cap
 
     def before_task(self, ctx: StageContext) -> Trajectories:

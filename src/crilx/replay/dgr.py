@@ -16,22 +16,23 @@ from typing import Any
 import numpy as np
 import torch
 
+from crilx.models.registry import FRAME_GENERATOR
 from crilx.replay.base import REPLAYS, StageContext
 from crilx.replay.diagnostics import save_replay_diagnostics
-from crilx.replay.generative import build_generator, label_frames
+from crilx.replay.generative import build_part, label_frames
 from crilx.trajectories import Trajectories
 
 
 @REPLAYS.register("dgr")
-class StateReplay:
+class DGR:
+    needs = (FRAME_GENERATOR,)
     keeps_real_data = False
     offline = False
 
-    def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int, **_: Any) -> None:
+    def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int, sample_factor: int | None) -> None:
         self.device = device
-        self.generator, self.budget = build_generator(cfg, num_tasks, device, seed)
-        factor = cfg.replay.get("sample_factor")
-        self.sample_factor = None if factor is None else int(factor)
+        self.generator, self.budget = build_part(cfg, FRAME_GENERATOR, num_tasks, device, seed)
+        self.sample_factor = None if sample_factor is None else int(sample_factor)
         self.mean_lengths: dict[int, float] = {}  # per learned task: its demonstrations' mean length
 
     def images_for(self, task: int, new_episodes: int) -> int:

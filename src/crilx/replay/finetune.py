@@ -4,16 +4,19 @@ from __future__ import annotations
 
 from typing import Any
 
+import torch
+
 from crilx.replay.base import REPLAYS, StageContext
 from crilx.trajectories import Trajectories
 
 
 @REPLAYS.register("finetune")
-class NoReplay:
+class Finetune:
+    needs = ()  # no models of its own
     keeps_real_data = False
     offline = False
 
-    def __init__(self, **_: Any) -> None:
+    def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int) -> None:
         pass
 
     def before_task(self, ctx: StageContext) -> Trajectories:

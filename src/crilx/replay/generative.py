@@ -10,8 +10,7 @@ import torch
 from omegaconf import DictConfig, OmegaConf
 
 from crilx.models.convert import to_tensor
-from crilx.models.registry import GENERATORS, PREDICTORS
-from crilx.sim.actions import NUM_ACTIONS
+from crilx.models.registry import Role
 
 FIT_KEYS = ("name", "steps", "batch_size")
 
@@ -27,23 +26,20 @@ class FitBudget:
                 "seconds": float(summary.get("seconds", 0.0))}
 
 
-def build_model(registry, node: DictConfig | None, group: str, **kwargs: Any) -> tuple[Any, FitBudget]:
-    """A component from its config node: `name` picks it, `steps`/`batch_size` are its training budget."""
+def build_part(
+    cfg: DictConfig, role: Role, num_tasks: int, device: torch.device, seed: int, **extra: Any
+) -> tuple[Any, FitBudget]:
+    """The model of `role` that its config group names: `name` picks it, `steps`/`batch_size` are its budget.
+
+    `crilx.validate` has checked that the name fills this role (a strategy's `needs`); `extra` are
+    arguments the strategy supplies (a predictor's `num_actions`).
+    """
+    node = cfg.get(role.group)
     if node is None:
-        raise ValueError(f"this replay strategy needs a {group}; choose one with {group}=NAME")
+        raise ValueError(f"this replay strategy needs a {role.title}; choose one with {role.group}=NAME")
     params = {k: v for k, v in OmegaConf.to_container(node, resolve=True).items() if k not in FIT_KEYS}
-    return registry.build(node.name, **kwargs, **params), FitBudget(int(node.steps), int(node.batch_size))
-
-
-def build_generator(cfg: DictConfig, num_tasks: int, device: torch.device, seed: int):
-    return build_model(GENERATORS, cfg.get("generator"), "generator", num_tasks=num_tasks, device=device, seed=seed)
-
-
-def build_predictor(cfg: DictConfig, num_tasks: int, device: torch.device, seed: int):
-    return build_model(
-        PREDICTORS, cfg.get("predictor"), "predictor", num_tasks=num_tasks, num_actions=NUM_ACTIONS,
-        device=device, seed=seed,
-    )
+    model = role.registry.build(node.name, num_tasks=num_tasks, device=device, seed=seed, **extra, **params)
+    return model, FitBudget(int(node.steps), int(node.batch_size))
 
 
 @torch.inference_mode()

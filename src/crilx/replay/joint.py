@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 from crilx.replay.base import REPLAYS
-from crilx.replay.finetune import NoReplay
+from crilx.replay.finetune import Finetune
 
 
 @REPLAYS.register("joint")
-class Offline(NoReplay):
+class Joint(Finetune):
     """No replay, but a single stage over all tasks: the data layer then hands out every task's real data."""
 
     keeps_real_data = True

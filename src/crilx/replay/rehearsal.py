@@ -5,19 +5,21 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+import torch
 
 from crilx.replay.base import REPLAYS, StageContext
 from crilx.trajectories import Trajectories
 
 
 @REPLAYS.register("rehearsal")
-class RealBuffer:
+class Rehearsal:
     """Replays every real demonstration of the tasks learned so far; the buffer is what it must store."""
 
+    needs = ()  # its buffer is real data, no model
     keeps_real_data = True
     offline = False
 
-    def __init__(self, **_: Any) -> None:
+    def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int) -> None:
         self.buffer = Trajectories.empty()
 
     def before_task(self, ctx: StageContext) -> Trajectories:

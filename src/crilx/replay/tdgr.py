@@ -12,20 +12,22 @@ from typing import Any
 import numpy as np
 import torch
 
+from crilx.models.registry import TRAJECTORY_GENERATOR
 from crilx.replay.base import REPLAYS, StageContext
 from crilx.replay.diagnostics import save_replay_diagnostics
-from crilx.replay.generative import build_generator, label_frames
+from crilx.replay.generative import build_part, label_frames
 from crilx.trajectories import Trajectories
 
 
 @REPLAYS.register("tdgr")
-class TrajectoryReplay:
+class TDGR:
+    needs = (TRAJECTORY_GENERATOR,)
     keeps_real_data = False
     offline = False
 
-    def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int, **_: Any) -> None:
+    def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int) -> None:
         self.device = device
-        self.generator, self.budget = build_generator(cfg, num_tasks, device, seed)
+        self.generator, self.budget = build_part(cfg, TRAJECTORY_GENERATOR, num_tasks, device, seed)
         self.rng = np.random.default_rng(seed)
         self.lengths: dict[int, list[int]] = {}  # per learned task: its demonstrations' lengths
 

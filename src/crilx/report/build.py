@@ -151,10 +151,25 @@ def _write_tables(out: Path, data: ReportData) -> list[Path]:
                                      + readouts.headline(_continual_first(by_method))))
     written.append(atomic_write_text(out / "budget.md", "# What each method spent\n\n"
                                      + readouts.budget_table(by_method)))
+    fidelity = readouts.fidelity_table(by_method, data.tasks)
+    if fidelity is not None:
+        written.append(atomic_write_text(out / "fidelity.md", "# Replay fidelity\n\n" + fidelity))
     if data.final["success"] is not None:
         written.append(atomic_write_text(out / "end_reasons.md", "# Why closed-loop episodes ended\n\n"
                                          + readouts.end_reasons(by_method, data.tasks)))
     return written
+
+
+def _fidelity_series(data: ReportData) -> dict[str, dict[str, list[tuple[int, float]]]]:
+    out: dict[str, dict[str, list[tuple[int, float]]]] = {}
+    for method, s in data.selections.items():
+        for r in s.runs:
+            for stage, per_task in r.fidelity:
+                for f in per_task.values():
+                    for key, _ in readouts.FIDELITY[:4]:
+                        if f.get(key) is not None:
+                            out.setdefault(method, {}).setdefault(key, []).append((stage + 1, f[key]))
+    return out
 
 
 def _used_runs(data: ReportData) -> dict[str, list[Run]]:
@@ -180,6 +195,10 @@ def _write_figures(out: Path, data: ReportData) -> list[Path]:
         written += figures.save_figure(_success_bars(data.final["success"]), out, "success_bars")
     if data.panels:
         written += figures.save_figure(figures.replay_figure(data.panels), out, "replay", formats=("png",))
+    series = _fidelity_series(data)
+    if series:
+        fig = figures.fidelity_figure(series, readouts.FIDELITY[:4])
+        written += figures.save_figure(fig, out, "fidelity", formats=("png",))
     return written
 
 
@@ -467,12 +486,14 @@ def _readme(data: ReportData, written: Sequence[Path]) -> str:
         ("Headline: success and accuracy against rehearsal, with intervals", "headline"),
         ("What each method spent (policy and generator updates, replayed frames, wall time)", "budget"),
         ("Why closed-loop episodes ended (success, stop, step cap)", "end_reasons"),
+        ("Replay fidelity per stage and earlier task (KID, task identifiability, action TV, stop rate)", "fidelity"),
         ("Table I (Omegas, final average, BWT, forgetting)", "table1"),
         ("Final success per task, with the expert ceiling", "success"),
         ("Final accuracy per task", "accuracy"),
     ]
     if "headline.md" in names:
         lines += ["## Headline", "", readouts.headline(_continual_first(_used_runs(data)))]
+        lines += ["## What each method spent", "", readouts.budget_table(_used_runs(data))]
     lines.append("## Tables")
     lines.append("")
     for title, stem in links:
@@ -484,6 +505,7 @@ def _readme(data: ReportData, written: Sequence[Path]) -> str:
         ("Forgetting curve", "forgetting_curve", "png"),
         ("Success rate per task", "success_bars", "png"),
         ("Replayed images", "replay", "png"),
+        ("Replay fidelity across stages", "fidelity", "png"),
     ):
         if f"{stem}.{fmt}" in names:
             pdf = f" ([pdf]({stem}.pdf))" if f"{stem}.pdf" in names else ""

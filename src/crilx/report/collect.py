@@ -56,6 +56,8 @@ class Run:
     """after the last stage, per task index: every evaluation episode's end reason and length"""
     spent: dict[str, Any] | None = None
     """what the run consumed (policy and model updates, samples, replayed frames, wall seconds)"""
+    fidelity: tuple[tuple[int, dict[int, dict[str, float | None]]], ...] = ()
+    """per stage (0-based) with replay: per earlier task, the replay-fidelity figures"""
 
     @property
     def directory(self) -> Path:
@@ -186,7 +188,17 @@ def _run_from_dict(path: Path, d: dict[str, Any]) -> Run:
         memory_bytes=None if memory is None else _int(memory, "memory_bytes"),
         final_episodes=_final_episodes(d.get("rollouts")),
         spent=d.get("spent") if isinstance(d.get("spent"), dict) else None,
+        fidelity=_fidelity(d.get("replay_stats")),
     )
+
+
+def _fidelity(stats: Any) -> tuple[tuple[int, dict[int, dict[str, float | None]]], ...]:
+    out = []
+    for st in stats or []:
+        if isinstance(st, dict) and st.get("fidelity"):
+            out.append((_int(st["stage"], "replay_stats stage"),
+                        {int(t): {k: _num(v) for k, v in f.items()} for t, f in st["fidelity"].items()}))
+    return tuple(out)
 
 
 def _final_episodes(rollouts: Any) -> dict[int, tuple[tuple[str, ...], tuple[int, ...]]] | None:

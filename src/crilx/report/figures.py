@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.image import imread
+from matplotlib.ticker import MaxNLocator
 
 from crilx.io import atomic_write
 from crilx.report.tables import Stat
@@ -174,6 +175,32 @@ def success_bars_figure(
     ax.set_axisbelow(True)
     ax.spines[["top", "right"]].set_visible(False)
     ax.legend(fontsize=8, ncols=min(len(series) + 1, 4), loc="upper center", bbox_to_anchor=(0.5, -0.28), frameon=False)
+    return fig
+
+
+def fidelity_figure(series: dict[str, dict[str, list[tuple[int, float]]]],
+                    metrics: Sequence[tuple[str, str]]) -> Figure:
+    """One panel per fidelity figure: per method, its mean over earlier tasks and seeds against the stage.
+
+    series: method -> figure key -> [(task about to be trained, 1-based), value]."""
+    fig = Figure(figsize=(3.2 * len(metrics), 3.2), layout="constrained")
+    axes = fig.subplots(1, len(metrics), squeeze=False)[0]
+    for ax, (key, title) in zip(axes, metrics, strict=True):
+        for method, per_key in series.items():
+            pts = sorted(per_key.get(key, []))
+            if not pts:
+                continue
+            stages = sorted({s for s, _ in pts})
+            means = [np.mean([v for s, v in pts if s == st]) for st in stages]
+            ax.plot(stages, means, marker="o", color=method_colour(method), label=method)
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel("before task")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        if key != "kid":
+            ax.set_ylim(-0.03, 1.03)  # shares and distances of distributions
+        ax.grid(color="0.9", linewidth=0.6)
+        ax.spines[["top", "right"]].set_visible(False)
+    axes[0].legend(fontsize=8, frameon=False)
     return fig
 
 

@@ -159,3 +159,37 @@ def budget_table(runs_by_method: Mapping[str, Sequence[Run]]) -> str:
               "update for a GAN, an optimiser step for a VAE) and the real frames they scored; predictor updates; "
               "replayed frames per earlier task and stage; wall time of the whole run (evaluation included)."]
     return "\n".join(lines) + "\n"
+
+
+FIDELITY = (("kid", "KID ↓"), ("identifiability", "task identified ↑"), ("action_tv", "action TV ↓"),
+            ("stop_rate", "stop rate"), ("length_mean", "length"), ("real_length_mean", "real length"))
+
+
+def fidelity_table(runs_by_method: Mapping[str, Sequence[Run]], tasks: Sequence[str]) -> str | None:
+    """Replay fidelity per method, stage and earlier task, mean over seeds; None if no run measured it."""
+    header = "| method | before task | replayed task | " + " | ".join(h for _, h in FIDELITY) + " |"
+    lines = [header, "| --- | --- | --- | " + " | ".join("---:" for _ in FIDELITY) + " |"]
+    any_row = False
+    for method, runs in runs_by_method.items():
+        cells: dict[tuple[int, int], dict[str, list[float]]] = {}
+        for r in runs:
+            for stage, per_task in r.fidelity:
+                for t, f in per_task.items():
+                    slot = cells.setdefault((stage, t), {})
+                    for k, _ in FIDELITY:
+                        if f.get(k) is not None:
+                            slot.setdefault(k, []).append(f[k])
+        for (stage, t), vals in sorted(cells.items()):
+            any_row = True
+            name = tasks[t] if t < len(tasks) else str(t)
+            row = [f"{statistics.fmean(vals[k]):.3f}" if vals.get(k) else "—" for k, _ in FIDELITY]
+            lines.append(f"| {method} | {stage + 1} | {name} | " + " | ".join(row) + " |")
+    if not any_row:
+        return None
+    lines += ["", "Measured on what was replayed before each task, against the replayed task's held-out real frames "
+              "(diagnostics only): KID over a fixed random conv net's features (0 = same distribution); the share "
+              "of replayed frames a nearest-mean classifier fitted on held-out real frames of every learned task "
+              "assigns to the replayed task; total-variation distance of the replayed action histogram from the "
+              "real one; the share of replayed episodes ending with stop (1.0 for real demonstrations); mean "
+              "replayed length beside the real mean. Mean over seeds."]
+    return "\n".join(lines) + "\n"

@@ -2,19 +2,20 @@
 
 from __future__ import annotations
 
-import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from functools import partial
 from typing import Any
 
 import numpy as np
 import torch
 import torch.nn.functional as F
-from tqdm.auto import tqdm
 
 from crilx.models.augment import AugmentConfig, augment
 from crilx.models.convert import frames_to_device, uint8_to_float
+from crilx.train.fit_loop import FitLoop
 from crilx.train.guard import DivergenceGuard
+from crilx.train.state import Checkpointed
 from crilx.trajectories import Trajectories
 
 
@@ -46,7 +47,7 @@ class BalancedSampler:
         return self.order[self.starts[t] + offset]
 
 
-class PolicyTrainer:
+class PolicyTrainer(Checkpointed):
     """Owns the policy's optimiser and random stream, so that a resumed run continues exactly."""
 
     def __init__(
@@ -58,6 +59,8 @@ class PolicyTrainer:
         self.augment_cfg = augment_cfg
         self.generator = torch.Generator(device=device).manual_seed(seed)
         self.guard = DivergenceGuard("policy", [policy], [self.optimizer])
+        # no snapshot when a fit starts: the rollback point stays the last periodic snapshot, as it always was
+        self.loop = FitLoop(self.guard, log_every=20, snapshot_at_start=False)
 
     def fit(
         self,
@@ -68,40 +71,36 @@ class PolicyTrainer:
         progress: bool = False,
         desc: str = "policy",
     ) -> dict[str, Any]:
-        """Train `steps` batches; `on_step(step, loss)` runs after each (curve points, logging)."""
+        """Train `steps` batches; `on_step(step, loss)` runs after each (curve points, logging).
+
+        The summary: `final_loss` (mean of the last 20 losses; None if no step succeeded),
+        `loss` (the last), `steps`, `seconds`, `samples_per_s` and `recoveries`.
+        """
         frames = frames_to_device(np.asarray(data.frames), self.device)
         actions = torch.from_numpy(np.asarray(data.actions)).to(self.device)
         sampler = BalancedSampler(torch.from_numpy(data.frame_task()).to(self.device), self.generator)
         self.policy.train()
-        start, losses = time.perf_counter(), []
-        bar = tqdm(range(steps), desc=desc, disable=not progress, leave=False)
-        for step in bar:
-            idx = sampler.sample(batch_size)
-            x = augment(uint8_to_float(frames[idx]), self.augment_cfg, self.generator)
-            loss = F.cross_entropy(self.policy(x), actions[idx])
-            if not self.guard.check(loss, step):
-                continue
-            self.optimizer.zero_grad(set_to_none=True)
-            loss.backward()
-            self.optimizer.step()
-            self.guard.step_done(step)
-            value = float(loss.detach())
-            losses.append(value)
-            if progress and step % 20 == 0:
-                bar.set_postfix(loss=f"{value:.3f}")
+        losses: list[float] = []
+
+        def done(step: int, metrics: Mapping[str, Any]) -> None:
+            losses.append(float(metrics["loss"]))
             if on_step is not None:
-                on_step(step, value)
-        return {"final_loss": float(np.mean(losses[-20:])) if losses else None, "seconds": time.perf_counter() - start}
+                on_step(step, losses[-1])
 
-    def state_dict(self) -> dict[str, Any]:
-        return {
-            "policy": self.policy.state_dict(),
-            "optimizer": self.optimizer.state_dict(),
-            "generator": self.generator.get_state(),
-        }
+        step = partial(self._train_step, frames, actions, sampler, batch_size)
+        summary = self.loop.run(step, steps, batch_size, progress=progress, on_step=done, desc=desc)
+        return {"final_loss": float(np.mean(losses[-20:])) if losses else None, **summary}
 
-    def load_state_dict(self, state: dict[str, Any]) -> None:
-        self.policy.load_state_dict(state["policy"])
-        self.optimizer.load_state_dict(state["optimizer"])
-        self.generator.set_state(state["generator"])
-        self.guard.snapshot()
+    def _train_step(
+        self, frames: torch.Tensor, actions: torch.Tensor, sampler: BalancedSampler, batch_size: int, step: int
+    ) -> dict[str, torch.Tensor] | None:
+        """One cross-entropy update on an augmented, task-balanced batch; None when the guard rolled back."""
+        idx = sampler.sample(batch_size)
+        x = augment(uint8_to_float(frames[idx]), self.augment_cfg, self.generator)
+        loss = F.cross_entropy(self.policy(x), actions[idx])
+        if not self.loop.update(loss, self.optimizer):
+            return None
+        return {"loss": loss.detach()}
+
+    def _parts(self) -> dict[str, Any]:
+        return {"policy": self.policy, "optimizer": self.optimizer, "generator": self.generator}

@@ -2,6 +2,10 @@
 # Same budget rule as the first-frame WGAN-GP (steps, frames per step, width, optimiser, EMA): the methods differ
 # in what they generate, not in how much their GANs are trained. `batch_size` counts real frames per critic
 # update: the image critic scores that many single frames, the video critic as many frames in clips.
+defaults:
+  - /schema/generator/mocogan@_here_   # the option's typed schema (crilx.config.GROUP_SCHEMAS)
+  - _self_
+
 name: mocogan
 steps: ${budget.generator_steps}
 batch_size: ${budget.generator_batch}

@@ -1,4 +1,8 @@
 # Task-conditional convolutional VAE: a cheaper, stable alternative generator.
+defaults:
+  - /schema/generator/vae@_here_   # the option's typed schema (crilx.config.GROUP_SCHEMAS)
+  - _self_
+
 name: vae
 steps: ${budget.generator_steps}
 batch_size: ${budget.generator_batch}

@@ -1,4 +1,8 @@
 # Task-conditional WGAN-GP (DCGAN-shaped generator and critic), as in the paper; sampled from EMA weights.
+defaults:
+  - /schema/generator/wgangp@_here_   # the option's typed schema (crilx.config.GROUP_SCHEMAS)
+  - _self_
+
 name: wgangp
 steps: ${budget.generator_steps}      # critic steps (n_critic of them per generator step)
 batch_size: ${budget.generator_batch}

@@ -1,4 +1,8 @@
 # The paper's policy: convs 16/32/64/128 (kernels 5,5,3,3, max-pool after each), FC 256 -> 64 -> 7.
+defaults:
+  - /schema/policy/cnn@_here_   # the option's typed schema (crilx.config.GROUP_SCHEMAS)
+  - _self_
+
 name: cnn
 channels: [16, 32, 64, 128]
 kernels: [5, 5, 3, 3]

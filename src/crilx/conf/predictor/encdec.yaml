@@ -1,4 +1,8 @@
 # The paper's action- and task-conditioned encoder-decoder next-frame predictor (MSE loss).
+defaults:
+  - /schema/predictor/encdec@_here_   # the option's typed schema (crilx.config.GROUP_SCHEMAS)
+  - _self_
+
 name: encdec
 steps: ${budget.predictor_steps}
 batch_size: ${budget.predictor_batch}

@@ -1,3 +1,7 @@
 # CRIL: generated first frames rolled out by the previous policy and next-frame predictor.
+defaults:
+  - /schema/replay/cril@_here_   # the option's typed schema (crilx.config.GROUP_SCHEMAS)
+  - _self_
+
 name: cril
 length_margin: 1.0      # rollout cap = margin x the task's longest demonstration

@@ -1,4 +1,8 @@
 # Original DGR: independent generated states labelled by the previous policy.
+defaults:
+  - /schema/replay/dgr@_here_   # the option's typed schema (crilx.config.GROUP_SCHEMAS)
+  - _self_
+
 name: dgr
 # null (the framework's parity rule): per earlier task as many images as a trajectory method replays frames,
 # i.e. new-task demonstrations x that task's mean demonstration length. An integer k replays k images per

@@ -1,0 +1,179 @@
+"""The one up-front check of a resolved config, called before a run (or a sweep) does any work.
+
+Types are checked at composition (`crilx.config`); this checks what they cannot: ranges, keys
+added with `+` that no schema knows, writable paths, names in registries, whether the chosen
+components fill the roles the method's replay strategy declares it needs, and the tasks.
+Every problem is one `ConfigError` line naming the setting and what is allowed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import shutil
+import tempfile
+from pathlib import Path
+
+from omegaconf import DictConfig, OmegaConf
+
+from crilx.components import registries, role_groups
+from crilx.config import ConfigError, group_options, tasks_of
+
+DEVICES = ("auto", "cpu", "cuda")
+
+
+def validate(cfg: DictConfig) -> None:
+    """Raise ConfigError on the first bad setting."""
+    if cfg.get("method") is None:
+        raise ConfigError(f"no method chosen; use +method=NAME with NAME in: {', '.join(group_options('method'))}")
+    check_settings(cfg)
+    check_keys(cfg)
+    check_paths(cfg)
+    check_components(cfg)
+    check_tasks(cfg)
+
+
+# -- values -----------------------------------------------------------------------------------
+
+
+def _positive(cfg: DictConfig, key: str, allow_zero: bool = False) -> None:
+    value = OmegaConf.select(cfg, key)
+    if value is None or value < 0 or (value == 0 and not allow_zero):
+        allowed = ">= 0" if allow_zero else "> 0"
+        raise ConfigError(f"{key}={value} is invalid; allowed: a number {allowed}")
+
+
+def check_settings(cfg: DictConfig) -> None:
+    if cfg.device not in DEVICES:
+        raise ConfigError(f"device={cfg.device} is invalid; allowed: {', '.join(DEVICES)}")
+    if cfg.device == "cuda":
+        import torch
+
+        if not torch.cuda.is_available():
+            raise ConfigError("device=cuda but no CUDA device is available; allowed here: auto, cpu")
+    for key in ("data.train_episodes", "train.steps", "train.batch_size", "train.lr", "train.curve_every"):
+        _positive(cfg, key)
+    for key in ("data.heldout_episodes", "eval.episodes", "eval.final_episodes", "threads", "data.workers", "eval.workers",
+                "data.env.settle_steps", "data.env.msaa_samples") + tuple(
+        f"budget.{k}" for k in cfg.budget
+    ):
+        _positive(cfg, key, allow_zero=True)
+    if cfg.data.env.frame_size != 64:
+        raise ConfigError(f"data.env.frame_size={cfg.data.env.frame_size} is invalid; allowed: 64 (the models' input size)")
+    if cfg.data.heldout_episodes < 1:
+        raise ConfigError("data.heldout_episodes=0 is invalid; allowed: >= 1 (held-out accuracy needs them)")
+    if cfg.data.heldout_episodes > cfg.data.train_episodes:
+        raise ConfigError(
+            f"data.heldout_episodes={cfg.data.heldout_episodes} is more than data.train_episodes="
+            f"{cfg.data.train_episodes}; allowed: 1 .. data.train_episodes"
+        )
+    if cfg.logger.get("mode") is not None and cfg.logger.mode not in ("offline", "online", "disabled"):
+        raise ConfigError(f"logger.mode={cfg.logger.mode} is invalid; allowed: offline, online, disabled")
+    limit = cfg.task_sequence.get("limit")
+    if limit is not None and limit < 1:
+        raise ConfigError(f"task_sequence.limit={limit} is invalid; allowed: null or >= 1")
+
+
+def check_keys(cfg: DictConfig, path: str = "") -> None:
+    """Every key is a field of its node's schema: `+generator.lamda_gp=3` gets past composition, not past this."""
+    schema = OmegaConf.get_type(cfg)
+    if dataclasses.is_dataclass(schema):
+        known = [f.name for f in dataclasses.fields(schema)]
+        for key in cfg:
+            if key not in known:
+                where = path.rstrip(".") or "the config"
+                where += f" '{cfg.name}'" if path and "name" in cfg else ""
+                raise ConfigError(f"{path}{key} is not a setting of {where}; known: {', '.join(known)}")
+    for key in cfg:
+        if not OmegaConf.is_interpolation(cfg, str(key)) and isinstance(cfg[key], DictConfig):
+            check_keys(cfg[key], f"{path}{key}.")
+
+
+# -- paths ------------------------------------------------------------------------------------
+
+
+def check_paths(cfg: DictConfig) -> None:
+    _writable(cfg.out_root, "out_root")
+    _creatable(cfg.data.root, "data.root")
+
+
+def _not_writable(path: str, key: str, e: OSError) -> ConfigError:
+    return ConfigError(f"{key}={path} is not writable ({e.strerror or e}); allowed: a directory you can write to")
+
+
+def _writable(path: str, key: str) -> None:
+    """Create the directory and write a probe file in it: permission bits alone miss read-only mounts."""
+    p = Path(path).expanduser().absolute()
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=p, prefix=".crilx-probe-"):
+            pass
+    except OSError as e:
+        raise _not_writable(path, key, e) from None
+
+
+def _creatable(path: str, key: str) -> None:
+    """The directory exists and takes a new entry, or its nearest existing parent does; nothing is left behind."""
+    p = Path(path).expanduser().absolute()
+    try:
+        probe = p
+        while not probe.exists():
+            probe = probe.parent
+        if not probe.is_dir():
+            raise NotADirectoryError(20, "Not a directory", str(probe))
+        shutil.rmtree(tempfile.mkdtemp(dir=probe, prefix=".crilx-probe-"))
+    except OSError as e:
+        raise _not_writable(path, key, e) from None
+
+
+# -- components -------------------------------------------------------------------------------
+
+
+def check_components(cfg: DictConfig) -> None:
+    """Each chosen name is registered, and the generator and predictor fill the roles the strategy needs."""
+    from crilx.registry import UnknownComponentError
+
+    for group, registry in registries().items():
+        node = cfg.get(group)
+        if node is None:
+            continue
+        try:
+            registry.get(node.name)
+        except UnknownComponentError as e:
+            raise ConfigError(f"{group}.name: {e}") from None
+    check_pairing(cfg)
+
+
+def check_pairing(cfg: DictConfig) -> None:
+    """The strategy's `needs` (one role per group at most) against what each role group names."""
+    from crilx.replay import REPLAYS
+
+    needs = {role.group: role for role in REPLAYS.get(cfg.replay.name).needs}
+    head = f"method {cfg.method.name}: replay '{cfg.replay.name}'"
+    for group, names in role_groups().items():
+        node, need = cfg.get(group), needs.get(group)
+        if need is None:
+            if node is not None:
+                raise ConfigError(f"{head} uses no {group}, but {group}={node.name} is set; allowed: no {group} "
+                                  f"(drop {group}=..., or ~{group})")
+            continue
+        allowed = f"allowed: {', '.join(f'{group}={n}' for n in need.registry.names())}"
+        if node is None:
+            raise ConfigError(f"{head} needs a {need.title} as {group}, but none is chosen; {allowed}")
+        have = names.role_of(node.name)
+        if have is not need:
+            raise ConfigError(f"{head} needs a {need.title} as {group}, but {group}={node.name} is a {have.title}; "
+                              f"{allowed}")
+
+
+def check_tasks(cfg: DictConfig) -> None:
+    """The sequence is not empty and every task is known to its source."""
+    from crilx.sources import source_of
+
+    if not tasks_of(cfg):
+        raise ConfigError("task_sequence.tasks is empty; list at least one task")
+    known = source_of(cfg).known_tasks(cfg)
+    for task in tasks_of(cfg):
+        if task not in known:
+            raise ConfigError(
+                f"task_sequence.tasks: unknown task '{task}'; known: {', '.join(known) or '(none imported yet)'}"
+            )
