@@ -346,3 +346,18 @@ def test_replay_fidelity_table_from_replay_stats(tmp_path):
     line = next(ln for ln in (out / "fidelity.md").read_text().splitlines() if ln.startswith("| cril"))
     assert line.split("|")[2:10] == [" 2 ", " reach-v3 ", " 0.500 ", " 0.250 ", " 0.750 ", " 0.000 ", " 40.000 ",
                                      " 37.000 "]
+
+
+def test_record_copies_complete_runs_and_seed_zero_replay_only(tmp_path):
+    from crilx.report.record import record
+
+    src = tmp_path / "sweep"
+    for seed in (0, 1):
+        run_dir = write_run(src, results("cril", seed, ACCURACY[("cril", 1)]))
+        write_replay(run_dir, 3)
+    write_run(src, results("cril", 3, [[0.9]]))  # partial: not recorded
+    written = record(src, tmp_path / "rec")
+    assert sorted(p.parent.name for p in written) == ["seed=0", "seed=1"]
+    assert (tmp_path / "rec" / "cril" / "seed=0" / "replay" / "task3" / "trajectories.png").is_file()
+    assert not (tmp_path / "rec" / "cril" / "seed=1" / "replay").exists()
+    assert record(src, tmp_path / "rec") == []  # unchanged runs are left alone

@@ -1,7 +1,8 @@
 """Copy a sweep's finished results into the committed record, so the report can be rebuilt from the repository.
 
 `python -m crilx.report.record multirun/quick experiments/quick/runs` copies every complete run's results.json
-(and the replay pictures of its last replayed stage, which the report's replay figure shows) to
+(and, for seed 0 only, the replay pictures of its last replayed stage, which the report's replay figure shows:
+about 0.7 MB a run, so one seed per method) to
 DST/<method>/seed=<seed>/, atomically; a run already recorded with the same content is left alone. Checkpoints,
 GIFs and logs stay behind: they are large and nothing in the report needs them.
 """
@@ -17,7 +18,7 @@ from crilx.io import atomic_write_bytes
 from crilx.report.collect import ResultsError, find_replay, find_results, load_run
 
 
-def record(src: Path, dst: Path) -> list[Path]:
+def record(src: Path, dst: Path, replay_seeds: tuple[int, ...] = (0,)) -> list[Path]:
     """Copy complete runs under src into dst; returns the results.json files written or updated."""
     written = []
     for path in find_results(src):
@@ -29,7 +30,7 @@ def record(src: Path, dst: Path) -> list[Path]:
             continue
         target = Path(dst) / run.method / f"seed={run.seed}"
         files = [(path, target / "results.json")]
-        img = find_replay(run)
+        img = find_replay(run) if run.seed in replay_seeds else None
         if img is not None:
             files += [(p, target / "replay" / img.path.parent.name / p.name)
                       for p in sorted(img.path.parent.glob("*.png"))]
