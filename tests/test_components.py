@@ -74,8 +74,8 @@ def test_every_option_of_every_group_composes_typed_and_builds(group, tmp_path):
 def _build(group: str, option: str, cfg, tmp_path: Path) -> None:
     node = cfg[group]
     if group == "policy":
-        from crilx.models.augment import AugmentConfig
         from crilx.models.policy import POLICIES
+        from crilx.train.augment import AugmentConfig
 
         params = OmegaConf.to_container(node, resolve=True)
         augment = params.pop("augment")

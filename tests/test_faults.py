@@ -63,8 +63,8 @@ def test_a_nan_loss_in_policy_training_recovers(tmp_path):
     import numpy as np
     import torch
 
-    from crilx.models.augment import AugmentConfig
     from crilx.models.policy import CNNPolicy
+    from crilx.train.augment import AugmentConfig
     from crilx.train.policy_trainer import PolicyTrainer
     from crilx.trajectories import Trajectories
 

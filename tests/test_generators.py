@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import torch
 
+from crilx.frames import to_numpy, to_tensor
 from crilx.models import FRAME_GENERATORS
-from crilx.models.convert import to_numpy, to_tensor
 from crilx.models.wgangp import ConditionalCritic
 
 torch.set_num_threads(1)

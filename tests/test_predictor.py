@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import torch
 
+from crilx.frames import to_tensor
 from crilx.models import PREDICTORS
-from crilx.models.convert import to_tensor
 from crilx.trajectories import Trajectories
 
 torch.set_num_threads(1)

@@ -25,12 +25,12 @@ from crilx.eval.evaluator import Evaluator
 from crilx.eval.success import WorkerSpec
 from crilx.io import atomic_write_json
 from crilx.loggers import build_logger
-from crilx.models.augment import AugmentConfig
 from crilx.models.dcgan import num_bytes
 from crilx.models.policy import POLICIES
 from crilx.replay import build_replay
 from crilx.sources import source_of
 from crilx.stream import TaskStream
+from crilx.train.augment import AugmentConfig
 from crilx.train.policy_trainer import PolicyTrainer
 from crilx.validate import validate
 from crilx.workspace import GlobalRng, RunClock, Value, Workspace, peek

@@ -75,8 +75,8 @@ def bench_collection(frames: int) -> dict[str, Any]:
 
 
 def bench_policy(steps: int, batch: int, device: torch.device) -> dict[str, Any]:
-    from crilx.models.augment import AugmentConfig
     from crilx.models.policy import CNNPolicy
+    from crilx.train.augment import AugmentConfig
     from crilx.train.policy_trainer import PolicyTrainer
 
     data = _fake(4000)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from crilx.models.convert import uint8_to_float
+from crilx.frames import uint8_to_float
 from crilx.trajectories import Trajectories
 
 

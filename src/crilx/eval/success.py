@@ -11,7 +11,7 @@ import numpy as np
 import torch
 
 from crilx.data.seeds import episode_seed
-from crilx.models.convert import uint8_to_float
+from crilx.frames import uint8_to_float
 from crilx.sim.rollout import Episode, rollout
 
 

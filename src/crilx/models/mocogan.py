@@ -41,7 +41,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from crilx.models.convert import float_to_uint8, frames_to_device, uint8_to_float
+from crilx.frames import float_to_uint8, frames_to_device, uint8_to_float
 from crilx.models.dcgan import num_bytes
 from crilx.models.mocogan_nets import MIN_CLIP_LEN, ImageCritic, VideoCritic, VideoGenerator
 from crilx.models.registry import TRAJECTORY_GENERATORS

@@ -27,7 +27,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from crilx.models.convert import frames_to_device, to_tensor, uint8_to_float
+from crilx.frames import frames_to_device, to_tensor, uint8_to_float
 from crilx.models.dcgan import DCGANDecoder, DCGANEncoder, make_generator, num_bytes, one_hot, seeded
 from crilx.models.registry import PREDICTORS, LogFn
 from crilx.train.fit_loop import FitLoop

@@ -33,7 +33,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from crilx.models.convert import frames_with_tasks, render_in_batches, uint8_to_float
+from crilx.frames import frames_with_tasks, render_in_batches, uint8_to_float
 from crilx.models.dcgan import DCGANDecoder, DCGANEncoder, dcgan_initialised, make_generator, num_bytes, one_hot, seeded
 from crilx.models.registry import FRAME_GENERATORS, LogFn
 from crilx.train.fit_loop import FitLoop

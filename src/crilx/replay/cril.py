@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 import torch
 
-from crilx.models.convert import float_to_uint8, to_tensor
+from crilx.frames import float_to_uint8, to_tensor
 from crilx.models.registry import FRAME_GENERATOR, PREDICTOR
 from crilx.replay.base import REPLAYS, StageContext
 from crilx.replay.diagnostics import save_json, save_replay_diagnostics

@@ -24,7 +24,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from crilx.models.convert import uint8_to_float
+from crilx.frames import uint8_to_float
 from crilx.sim.actions import NUM_ACTIONS, STOP
 from crilx.trajectories import Trajectories
 

@@ -9,7 +9,7 @@ import numpy as np
 import torch
 from omegaconf import DictConfig, OmegaConf
 
-from crilx.models.convert import to_tensor
+from crilx.frames import to_tensor
 from crilx.models.registry import Role
 
 FIT_KEYS = ("name", "steps", "batch_size")

@@ -11,8 +11,8 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from crilx.models.augment import AugmentConfig, augment
-from crilx.models.convert import frames_to_device, uint8_to_float
+from crilx.frames import frames_to_device, uint8_to_float
+from crilx.train.augment import AugmentConfig, augment
 from crilx.train.fit_loop import FitLoop
 from crilx.train.guard import DivergenceGuard
 from crilx.train.state import Checkpointed
