@@ -80,3 +80,10 @@ def test_every_episode_records_why_it_ended(tmp_path):
             assert len(ep["length"]) == len(ep["end"]) and min(ep["length"]) >= 1
             share = sum(e == "success" for e in ep["end"]) / len(ep["end"])
             assert math.isclose(share, row[int(task)])
+
+
+def test_memory_after_each_task_and_evaluation_time_are_recorded(tmp_path):
+    out = run_tiny(tmp_path, "rehearsal", *FAST)
+    memory = [st["memory_bytes"] for st in out["spent"]["stages"]]
+    assert 0 < memory[0] < memory[1] == out["memory_bytes"]  # rehearsal's buffer grows with the tasks
+    assert out["timings"]["eval_curve"] > 0 and out["timings"]["policy_train"] > 0

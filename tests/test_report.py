@@ -361,3 +361,15 @@ def test_record_copies_complete_runs_and_seed_zero_replay_only(tmp_path):
     assert (tmp_path / "rec" / "cril" / "seed=0" / "replay" / "task3" / "trajectories.png").is_file()
     assert not (tmp_path / "rec" / "cril" / "seed=1" / "replay").exists()
     assert record(src, tmp_path / "rec") == []  # unchanged runs are left alone
+
+
+def test_memory_table_shows_what_each_method_keeps_after_each_task(tmp_path):
+    sweep = build_sweep(tmp_path / "s", partial=False)
+    for seed in (1, 2):
+        data = results("rehearsal", seed, ACCURACY[("rehearsal", seed)])
+        data["spent"]["stages"] = [{"memory_bytes": b} for b in (1_000_000, 2_000_000, 3_000_000)]
+        write_run(sweep, data)
+    out = tmp_path / "out"
+    build_report(sweep, out)
+    line = next(ln for ln in (out / "memory.md").read_text().splitlines() if ln.startswith("| rehearsal"))
+    assert line.split("|")[3:6] == [" 1.0 ", " 2.0 ", " 3.0 "]

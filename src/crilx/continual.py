@@ -153,16 +153,18 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
 
         state.task_boundaries.append(state.global_step)
         steps = parts.budget.stage_steps(stage)
-        curve_point = _curve_recorder(parts, state, stage, steps)
+        curve_point = _curve_recorder(parts, state, stage, steps, stage_t)
         with clock("policy_train"):
             fit = parts.trainer.fit(
                 mixed, steps, parts.budget.batch_size, on_step=curve_point,
                 progress=parts.progress, desc=f"policy {_label(parts, stage)}",
             )
+        stage_t["policy_train"] -= stage_t.get("eval_curve", 0.0)  # the curve's evaluations are counted apart
         state.global_step += steps
         with clock("replay_update"):
             models = parts.strategy.after_task(ctx, real, replay) or {}
-        state.spent.append(_spent(stage, steps, parts.budget.batch_size, fit, replay, models))
+        state.spent.append({**_spent(stage, steps, parts.budget.batch_size, fit, replay, models),
+                            "memory_bytes": int(parts.strategy.memory_bytes())})
         with clock("eval_accuracy"):
             row = parts.evaluator.accuracy_row(parts.trainer.policy, stage.learned, n)
         with clock("eval_success"):
@@ -190,14 +192,18 @@ def _label(parts: LoopParts, stage: Stage) -> str:
     return names[0] if len(names) == 1 else f"{len(names)} tasks"
 
 
-def _curve_recorder(parts: LoopParts, state: RunState, stage: Stage, steps: int) -> Callable[[int, float], None]:
+def _curve_recorder(parts: LoopParts, state: RunState, stage: Stage, steps: int,
+                    timings: dict[str, float]) -> Callable[[int, float], None]:
+    """Every `curve_every` steps, held-out accuracy on the learned tasks; its time goes to timings["eval_curve"]."""
     every, last = parts.budget.curve_every, steps - 1
     n = len(parts.task_names)
 
     def record(step: int, loss: float) -> None:
         if (step + 1) % every and step != last:
             return
+        t0 = time.perf_counter()
         row = parts.evaluator.accuracy_row(parts.trainer.policy, stage.learned, n)
+        timings["eval_curve"] = timings.get("eval_curve", 0.0) + time.perf_counter() - t0
         learned = [row[j] for j in stage.learned]
         point = {"step": state.global_step + step + 1, "task": stage.index, "accuracy": sum(learned) / len(learned),
                  "per_task": row, "loss": loss}

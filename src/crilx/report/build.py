@@ -151,6 +151,9 @@ def _write_tables(out: Path, data: ReportData) -> list[Path]:
                                      + readouts.headline(_continual_first(by_method))))
     written.append(atomic_write_text(out / "budget.md", "# What each method spent\n\n"
                                      + readouts.budget_table(by_method)))
+    memory = readouts.memory_table(by_method, data.tasks)
+    if memory is not None:
+        written.append(atomic_write_text(out / "memory.md", "# Memory kept after each task\n\n" + memory))
     fidelity = readouts.fidelity_table(by_method, data.tasks)
     if fidelity is not None:
         written.append(atomic_write_text(out / "fidelity.md", "# Replay fidelity\n\n" + fidelity))
@@ -487,6 +490,7 @@ def _readme(data: ReportData, written: Sequence[Path]) -> str:
         ("What each method spent (policy and generator updates, replayed frames, wall time)", "budget"),
         ("Why closed-loop episodes ended (success, stop, step cap)", "end_reasons"),
         ("Replay fidelity per stage and earlier task (KID, task identifiability, action TV, stop rate)", "fidelity"),
+        ("Memory each method keeps after each task", "memory"),
         ("Table I (Omegas, final average, BWT, forgetting)", "table1"),
         ("Final success per task, with the expert ceiling", "success"),
         ("Final accuracy per task", "accuracy"),

@@ -56,6 +56,10 @@ class Run:
     """after the last stage, per task index: every evaluation episode's end reason and length"""
     spent: dict[str, Any] | None = None
     """what the run consumed (policy and model updates, samples, replayed frames, wall seconds)"""
+    eval_seconds: float | None = None
+    """wall seconds spent evaluating (accuracy rows and rollouts; the curve's points are inside policy training)"""
+    memory_by_stage: tuple[int, ...] = ()
+    """bytes the method keeps after each task"""
     fidelity: tuple[tuple[int, dict[int, dict[str, float | None]]], ...] = ()
     """per stage (0-based) with replay: per earlier task, the replay-fidelity figures"""
 
@@ -189,7 +193,16 @@ def _run_from_dict(path: Path, d: dict[str, Any]) -> Run:
         final_episodes=_final_episodes(d.get("rollouts")),
         spent=d.get("spent") if isinstance(d.get("spent"), dict) else None,
         fidelity=_fidelity(d.get("replay_stats")),
+        eval_seconds=_eval_seconds(d.get("timings")),
+        memory_by_stage=tuple(int(s["memory_bytes"]) for s in (d.get("spent") or {}).get("stages", [])
+                              if isinstance(s, dict) and "memory_bytes" in s),
     )
+
+
+def _eval_seconds(timings: Any) -> float | None:
+    if not isinstance(timings, dict) or "eval_success" not in timings:
+        return None
+    return sum(float(timings.get(k, 0.0)) for k in ("eval_success", "eval_accuracy", "eval_curve"))
 
 
 def _fidelity(stats: Any) -> tuple[tuple[int, dict[int, dict[str, float | None]]], ...]:

@@ -137,7 +137,7 @@ def end_reasons(runs_by_method: Mapping[str, Sequence[Run]], tasks: Sequence[str
 def budget_table(runs_by_method: Mapping[str, Sequence[Run]]) -> str:
     """What each method spent per run (mean over seeds): parity is read off this table."""
     cols = ("policy updates", "policy samples", "generator updates", "generator samples", "predictor updates",
-            "replayed frames / earlier task", "wall min (mean, max)")
+            "replayed frames / earlier task", "wall min (mean, max)", "evaluation share")
     lines = ["| method | seeds | " + " | ".join(cols) + " |", "| --- | ---: | " + " | ".join("---:" for _ in cols) + " |"]
     for method, runs in runs_by_method.items():
         spent = [r.spent for r in runs if r.spent]
@@ -151,13 +151,17 @@ def budget_table(runs_by_method: Mapping[str, Sequence[Run]]) -> str:
             return f"{statistics.fmean(vals):,.0f}" if vals else "0"
 
         walls = [x["wall_seconds"] / 60 for x in spent]
+        shares = [r.eval_seconds / r.spent["wall_seconds"] for r in runs
+                  if r.spent and r.eval_seconds is not None and r.spent["wall_seconds"] > 0]
         cells = [mean("policy_updates"), mean("policy_samples"), mean("updates", "generator"),
                  mean("samples", "generator"), mean("updates", "predictor"), mean("replay_frames_per_task_mean"),
-                 f"{statistics.fmean(walls):.1f}, {max(walls):.1f}"]
+                 f"{statistics.fmean(walls):.1f}, {max(walls):.1f}",
+                 f"{statistics.fmean(shares):.2f}" if shares else "—"]
         lines.append(f"| {method} | {len(runs)} | " + " | ".join(cells) + " |")
     lines += ["", "Per run, summed over stages: policy updates and the frames they drew; generator updates (a critic "
               "update for a GAN, an optimiser step for a VAE) and the real frames they scored; predictor updates; "
-              "replayed frames per earlier task and stage; wall time of the whole run (evaluation included)."]
+              "replayed frames per earlier task and stage; wall time of the whole run (evaluation included) and the share of "
+              "it spent evaluating (held-out accuracy, the forgetting curve's points and closed-loop rollouts)."]
     return "\n".join(lines) + "\n"
 
 
@@ -192,4 +196,28 @@ def fidelity_table(runs_by_method: Mapping[str, Sequence[Run]], tasks: Sequence[
               "assigns to the replayed task; total-variation distance of the replayed action histogram from the "
               "real one; the share of replayed episodes ending with stop (1.0 for real demonstrations); mean "
               "replayed length beside the real mean. Mean over seeds."]
+    return "\n".join(lines) + "\n"
+
+
+def memory_table(runs_by_method: Mapping[str, Sequence[Run]], tasks: Sequence[str]) -> str | None:
+    """MB each method keeps after each task (mean over seeds): rehearsal grows with the tasks, a generator should not."""
+    rows = []
+    for method, runs in runs_by_method.items():
+        per_stage = [r.memory_by_stage for r in runs if r.memory_by_stage]
+        if not per_stage:
+            continue
+        width = max(len(p) for p in per_stage)
+        cells = []
+        for k in range(width):
+            vals = [p[k] / 1e6 for p in per_stage if k < len(p)]
+            cells.append(f"{statistics.fmean(vals):.1f}")
+        rows.append((method, len(per_stage), cells))
+    if not rows:
+        return None
+    width = max(len(c) for _, _, c in rows)
+    heads = [f"after {tasks[k] if k < len(tasks) else k + 1}" for k in range(width)]
+    lines = ["| method | seeds | " + " | ".join(heads) + " |", "| --- | ---: | " + " | ".join("---:" for _ in heads) + " |"]
+    lines += [f"| {m} | {n} | " + " | ".join(c + [""] * (width - len(c))) + " |" for m, n, c in rows]
+    lines += ["", "MB the method keeps between tasks (`memory_bytes` after each task: demonstrations for rehearsal, "
+              "generator, EMA copy, critics and predictor for the generative methods), mean over seeds."]
     return "\n".join(lines) + "\n"
