@@ -17,8 +17,8 @@ from typing import Any
 
 RESULTS_NAME = "results.json"
 
-# The paper's Table I order; methods not listed follow alphabetically.
-METHOD_ORDER: tuple[str, ...] = ("finetune", "dgr", "tdgr", "cril", "rehearsal", "joint")
+# The paper's Table I order (cril_vae beside cril); methods not listed follow alphabetically.
+METHOD_ORDER: tuple[str, ...] = ("finetune", "dgr", "tdgr", "cril", "cril_vae", "rehearsal", "joint")
 
 Row = tuple[float | None, ...]
 
