@@ -87,3 +87,13 @@ def test_memory_after_each_task_and_evaluation_time_are_recorded(tmp_path):
     memory = [st["memory_bytes"] for st in out["spent"]["stages"]]
     assert 0 < memory[0] < memory[1] == out["memory_bytes"]  # rehearsal's buffer grows with the tasks
     assert out["timings"]["eval_curve"] > 0 and out["timings"]["policy_train"] > 0
+
+
+def test_where_the_data_is_cached_does_not_change_a_runs_identity(tmp_path):
+    from conftest import tiny_config
+    from crilx.run import config_digest
+
+    a = tiny_config(tmp_path / "a", "cril")
+    b = tiny_config(tmp_path / "b", "cril")
+    assert a.data.root != b.data.root and config_digest(a) == config_digest(b)
+    assert config_digest(tiny_config(tmp_path / "a", "cril", "seed=1")) != config_digest(a)

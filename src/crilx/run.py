@@ -55,11 +55,13 @@ def seed_everything(seed: int) -> None:
 
 
 def config_digest(cfg: DictConfig) -> str:
-    """Hash of what determines the results (not where they go or how they are shown)."""
+    """Hash of what determines the results (not where they go, where the data is cached or how they are shown),
+    so a finished run is recognised on another machine whose demonstration store lives elsewhere."""
     c = OmegaConf.to_container(cfg, resolve=True)
     for k in ("out_root", "progress", "logger", "sweep"):
         c.pop(k, None)  # type: ignore[union-attr]
     c.get("data", {}).pop("workers", None)  # type: ignore[union-attr]
+    c.get("data", {}).pop("root", None)  # type: ignore[union-attr]  # the store's cache key holds what matters
     c.get("eval", {}).pop("workers", None)  # type: ignore[union-attr]
     return hashlib.sha256(json.dumps(c, sort_keys=True).encode()).hexdigest()[:16]
 
