@@ -46,22 +46,29 @@ def test_offline_model_makes_as_many_policy_updates_as_a_sequential_method(tmp_p
 
 
 def test_generative_methods_get_equal_budgets_and_replay_equal_frames(tmp_path):
-    runs = {m: run_tiny(tmp_path / m, m, *FAST) for m in ("cril", "dgr", "tdgr")}
+    # 26 frames a step = 2 clips of 13 for MoCoGAN, so the measured spend can match exactly
+    runs = {m: run_tiny(tmp_path / m, m, *FAST, "budget.generator_batch=26") for m in ("cril", "dgr", "tdgr")}
     gen = {m: r["spent"]["models"]["generator"] for m, r in runs.items()}
-    assert len({(g["updates"], g["samples"]) for g in gen.values()}) == 1, gen
-    assert gen["cril"]["updates"] > 0
+    steps = runs["cril"]["config"]["budget"]["generator_steps"]
+    assert all(g["updates"] == steps and g["samples"] == steps * 26 for g in gen.values()), gen  # one stage fits
     assert runs["cril"]["spent"]["models"]["predictor"]["updates"] > 0
     # dgr replays, per earlier task, new demonstrations x that task's mean demonstration length
     cfg = runs["dgr"]["config"]
     stage = runs["dgr"]["spent"]["stages"][1]
     assert list(stage["replay_episodes_per_task"]) == ["0"]
-    demo_frames = runs["dgr"]["data_access"]
     assert stage["replay_frames_per_task"]["0"] > cfg["data"]["train_episodes"]  # more than one per demonstration
     tdgr = runs["tdgr"]["spent"]["stages"][1]
     assert tdgr["replay_episodes_per_task"]["0"] == cfg["data"]["train_episodes"]
     ratio = stage["replay_frames_per_task"]["0"] / tdgr["replay_frames_per_task"]["0"]
     assert 0.5 < ratio < 2.0, (stage, tdgr)
-    assert demo_frames  # the ledger is there
+
+
+def test_a_video_generator_that_scores_fewer_frames_is_seen_to_spend_less(tmp_path):
+    """spent is measured, not copied from the config: at 8 frames a step and clips of 13, MoCoGAN scores one
+    clip (13 frames) a step, and results.json says so."""
+    out = run_tiny(tmp_path, "tdgr", *FAST, "budget.generator_batch=8")
+    g = out["spent"]["models"]["generator"]
+    assert g["samples"] == g["updates"] * 13
 
 
 def test_paper_dgr_setting_replays_ten_images_per_demonstration(tmp_path):
@@ -97,3 +104,9 @@ def test_where_the_data_is_cached_does_not_change_a_runs_identity(tmp_path):
     b = tiny_config(tmp_path / "b", "cril")
     assert a.data.root != b.data.root and config_digest(a) == config_digest(b)
     assert config_digest(tiny_config(tmp_path / "a", "cril", "seed=1")) != config_digest(a)
+
+
+def test_rollouts_after_the_last_task_only_keep_one_row_of_s_per_stage(tmp_path):
+    out = run_tiny(tmp_path, "finetune", "eval.episodes=0", "eval.final_episodes=2")
+    assert len(out["success"]) == len(out["accuracy"]) == 2
+    assert out["success"][0] == [None, None] and all(v is not None for v in out["success"][1])

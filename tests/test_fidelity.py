@@ -30,11 +30,13 @@ def test_kid_is_small_between_real_sets_and_large_against_noise():
     assert kid(a[:1], b) is None
 
 
-def test_identifiability_tells_tasks_apart_and_noise_is_near_chance_or_wrong():
+def test_identifiability_tells_tasks_apart_and_rejects_noise():
     real = {0: features(_task_frames((30, 110, 30), 60, 0)), 1: features(_task_frames((30, 30, 110), 60, 1))}
     assert identifiability(features(_task_frames((30, 110, 30), 40, 5)), 0, real) > 0.9
     assert identifiability(features(_task_frames((30, 30, 110), 40, 6)), 1, real) > 0.9
     assert identifiability(features(_task_frames((30, 30, 110), 40, 7)), 0, real) < 0.1  # the other task's frames
+    assert identifiability(features(_noise(40, 8)), 0, real) < 0.1 and identifiability(features(_noise(40, 9)), 1, real) < 0.1
+    assert identifiability(features(_noise(40, 8)), 0, {0: real[0]}) is None  # one class: no figure
 
 
 def test_action_tv_is_zero_for_the_same_histogram_and_large_for_a_skewed_one():

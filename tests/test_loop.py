@@ -78,6 +78,15 @@ def test_a_finished_run_is_skipped_and_a_killed_one_resumes_to_the_same_result(t
     resumed = run_tiny(tmp_path / "b", method)
     assert resumed["accuracy"] == full["accuracy"]
     assert [p["accuracy"] for p in resumed["curve"]] == [p["accuracy"] for p in full["curve"]]
+    assert resumed["success"] == full["success"] and resumed["rollouts"] == full["rollouts"]
+    assert [s["replay_frames_per_task"] for s in resumed["spent"]["stages"]] == \
+        [s["replay_frames_per_task"] for s in full["spent"]["stages"]]
+    assert [s.get("fidelity") for s in resumed["replay_stats"]] == [s.get("fidelity") for s in full["replay_stats"]]
+    # the ledger's training reads are the same; a resumed process re-reads held-out data for evaluation, and says so
+    def train_reads(r):
+        return [a for a in r["data_access"] if a["split"] == "train"]
+
+    assert train_reads(resumed) == train_reads(full)
     again = run_tiny(tmp_path / "b", method)
     assert again["timings"]["total"] == resumed["timings"]["total"], "a finished run must not run again"
 

@@ -184,3 +184,10 @@ def test_memory_counts_what_is_kept_between_tasks() -> None:
     gen = size(model.generator)
     assert model.memory_bytes() == 2 * gen + size(model.image_critic) + size(model.video_critic)
     assert gen > 0
+
+
+def test_the_ema_generator_stays_out_of_every_graph(trajs: Trajectories) -> None:
+    model = build()
+    model.fit(trajs, steps=10, batch_size=2)  # n_critic 5: two generator updates, two EMA updates
+    params = list(model.generator_ema.parameters())
+    assert all(p.grad_fn is None and not p.requires_grad and p.is_leaf for p in params)

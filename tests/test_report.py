@@ -291,12 +291,13 @@ def test_headline_leads_with_success_and_accuracy_against_rehearsal(report):
     text = (out / "headline.md").read_text()
     rows = {line.split("|")[1].strip(): [c.strip() for c in line.split("|")[2:-1]]
             for line in text.splitlines() if line.startswith("| ") and not line.startswith("| method")}
-    # cril's final success rows: seed 1 (0.7+0.8+0.9)/2/3 -> 4+4+4 of 10 (round half to even); seed 2
-    # (0.7, 0.7, 0.8)/2 -> 4+4+4 of 10: 24 of 60 pooled
-    assert rows["cril"][1].startswith("0.400 [")
+    # cril's final success rows: seed 1 (0.7+0.8+0.9)/2/3 = 0.4, seed 2 (0.7+0.7+0.8)/2/3 = 0.3667: mean 0.3833,
+    # t interval 0.3833 +- 12.706 x 0.02357 / sqrt(2) = [0.17, 0.60]
+    assert rows["cril"][1] == "0.383 [0.17, 0.60]"
     assert rows["rehearsal"][2].startswith("1.00 [")
     assert rows["joint"][0] == "1" and list(rows)[-1] == "joint"  # the offline model comes last
-    assert "Wilson" in text and "resampling seeds" in text
+    assert rows["joint"][2] == "1.02 (1 seed)"  # joint 0.4667 / rehearsal 0.4583 (2 seeds): no interval over 1 seed
+    assert "95% t interval" in text and "resampling seeds" in text
 
 
 def test_success_table_prints_wilson_intervals(report):

@@ -140,7 +140,7 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
             replay = parts.strategy.before_task(ctx)
         parts.stream.record_replay(replay, parts.strategy.keeps_real_data)
         with clock("replay_fidelity"):
-            fidelity = _fidelity(parts, state, replay, ctx.seed)
+            fidelity = _fidelity(parts, state, replay, stage.tasks, ctx.seed)
         for png in sorted(ctx.diag_dir.glob("*.png")):
             parts.logger.image(f"replay/task{stage.index + 1}/{png.stem}", png)
         state.replay_stats.append({**_replay_stats(stage.index, real, replay), "fidelity": fidelity})
@@ -163,6 +163,7 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
         state.global_step += steps
         with clock("replay_update"):
             models = parts.strategy.after_task(ctx, real, replay) or {}
+        fit = {**fit, "seconds": fit.get("seconds", 0.0) - stage_t.get("eval_curve", 0.0)}
         state.spent.append({**_spent(stage, steps, parts.budget.batch_size, fit, replay, models),
                             "memory_bytes": int(parts.strategy.memory_bytes())})
         with clock("eval_accuracy"):
@@ -213,11 +214,12 @@ def _curve_recorder(parts: LoopParts, state: RunState, stage: Stage, steps: int,
     return record
 
 
-def _fidelity(parts: LoopParts, state: RunState, replay: Trajectories, seed: int) -> dict[str, dict]:
-    """Replay fidelity per earlier task against its held-out frames (read for diagnostics only)."""
+def _fidelity(parts: LoopParts, state: RunState, replay: Trajectories, current: list[int], seed: int) -> dict[str, dict]:
+    """Replay fidelity per earlier task against its held-out frames (read for diagnostics only); the stage's
+    own tasks compete in the identifiability classifier, so it is not trivially 1 with one earlier task."""
     if replay.num_episodes == 0 or not replay.replayed:
         return {}
-    learned = sorted(state.profiles)
+    learned = sorted(set(state.profiles) | set(current))
     heldout = {j: parts.stream.heldout(j, phase="diagnostics") for j in learned}
     return fidelity_of(replay, heldout, state.profiles, seed=seed)
 

@@ -52,8 +52,9 @@ budget:
   predictor_width: 64
 
 eval:
-  episodes: 10          # closed-loop rollouts per learned task after each intermediate task; 0 turns them off
-  final_episodes: 30    # after the last task: the figures the report leads with (30: a standard error <= 0.09)
+  episodes: 10          # closed-loop rollouts per learned task after each intermediate task; 0: none there
+  final_episodes: 30    # after the last task: the figures the report leads with (30: a standard error <= 0.09);
+                        # both 0 turn closed-loop evaluation off
   workers: 2
   seed: 1000            # evaluation resets are drawn apart from the demonstrations'
   gifs: true

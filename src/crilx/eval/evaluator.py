@@ -104,9 +104,11 @@ class Evaluator:
         The evaluation resets of a smaller count are the first ones of a larger count, so an intermediate
         row and the final row share their first episodes."""
         count = self.final_episodes if final else self.episodes
-        if count == 0 or not self.has_simulator:
+        if not self.has_simulator:
             return None
         row: list[float | None] = [None] * n
+        if count == 0:  # rollouts on the other kind of stage only: an empty row keeps S's rows in line with stages
+            return SuccessRow(row, {})
         detail: dict[str, dict[str, list]] = {}
         jobs = [self._job(j, count) for j in learned]
         results = self._rollouts(policy, learned, jobs)

@@ -186,10 +186,12 @@ class MoCoGAN:
         bank = EpisodeBank(trajs, self.device)
         for m in self._modules():
             m.train()
-        return self.loop.run(
+        out = self.loop.run(
             lambda step: self._train_step(bank, batch_size), steps, self._clips(batch_size), progress=progress, log=log,
             finish=lambda: self._recalibrate_ema(bank, batch_size), first_step=self._step,
         )
+        out["samples"] = out["updates"] * self._clips(batch_size) * self.cfg.clip_len  # real frames scored
+        return out
 
     def _train_step(self, bank: EpisodeBank, batch: int) -> dict[str, float]:
         """A critic update and, every `n_critic`-th step (rolled back or not), a generator update."""
@@ -244,6 +246,7 @@ class MoCoGAN:
         self.loop.done(self._step)
         return {"loss_generator": float(loss.detach())}
 
+    @torch.no_grad()  # the average is not part of any graph: without this every update would extend one
     def _update_ema(self) -> None:
         self._generator_steps += 1
         k = self._generator_steps

@@ -9,7 +9,9 @@ histogram and demonstration lengths). Four figures, each cheap:
   conv features separate image distributions well enough to rank replay, though not to compare with
   published FIDs). Unbiased MMD^2 with the cubic polynomial kernel, so 0 means the same distribution.
 - `identifiability`: share of replayed frames that a nearest-class-mean classifier, fitted on held-out real
-  frames of every learned task in that feature space, assigns to the task they were generated for.
+  frames of every learned task and of the task about to be learned, in that feature space, assigns to the
+  task they were generated for, and that lie within that task's reach (no farther from its mean than its
+  farthest real frame: noise is nobody's). None with a single class.
 - `action_tv`: total-variation distance between the replayed and the real action histogram of the task;
   `stop_rate`: share of replayed episodes that end with the stop action (every real demonstration does);
   `length_mean` beside `real_length_mean`.
@@ -87,15 +89,20 @@ def kid(a: np.ndarray, b: np.ndarray) -> float | None:
 
 def identifiability(replayed: np.ndarray, task: int, real_by_task: Mapping[int, np.ndarray]) -> float | None:
     """Share of replayed features nearest (standardised) to the real mean of `task` among all learned tasks."""
-    if not len(replayed) or task not in real_by_task:
-        return None
+    if not len(replayed) or task not in real_by_task or len(real_by_task) < 2:
+        return None  # with one class every frame is "identified": no figure
     pool = np.concatenate(list(real_by_task.values()))
     mu, sd = pool.mean(0), pool.std(0) + 1e-6
     names = sorted(real_by_task)
     means = np.stack([((real_by_task[t] - mu) / sd).mean(0) for t in names])
+    # a class's reach: the farthest of its own real frames from its mean; beyond it a frame is nobody's
+    radius = {t: float(np.sqrt((((real_by_task[t] - mu) / sd - means[k]) ** 2).sum(-1)).max())
+              for k, t in enumerate(names)}
     z = (replayed - mu) / sd
-    nearest = ((z[:, None, :] - means[None]) ** 2).sum(-1).argmin(1)
-    return float(np.mean(np.asarray(names)[nearest] == task))
+    dist = np.sqrt(((z[:, None, :] - means[None]) ** 2).sum(-1))
+    nearest = dist.argmin(1)
+    ok = (np.asarray(names)[nearest] == task) & (dist[:, names.index(task)] <= radius[task])
+    return float(np.mean(ok))
 
 
 def action_tv(replayed: Sequence[int], real: Sequence[int]) -> float | None:

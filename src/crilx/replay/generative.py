@@ -21,8 +21,9 @@ class FitBudget:
     batch_size: int
 
     def spent(self, summary: dict) -> dict[str, float]:
-        """What one fit consumed: updates (critic steps for a GAN), real samples scored, wall seconds."""
-        return {"updates": self.steps, "samples": self.steps * self.batch_size,
+        """What one fit really consumed, from its summary: updates made (rolled-back ones excluded; critic
+        updates for a GAN), real frames scored in them, wall seconds."""
+        return {"updates": int(summary["updates"]), "samples": int(summary["samples"]),
                 "seconds": float(summary.get("seconds", 0.0))}
 
 

@@ -57,7 +57,7 @@ class Run:
     spent: dict[str, Any] | None = None
     """what the run consumed (policy and model updates, samples, replayed frames, wall seconds)"""
     eval_seconds: float | None = None
-    """wall seconds spent evaluating (accuracy rows and rollouts; the curve's points are inside policy training)"""
+    """wall seconds spent evaluating: accuracy rows, rollouts and the forgetting curve's points"""
     memory_by_stage: tuple[int, ...] = ()
     """bytes the method keeps after each task"""
     fidelity: tuple[tuple[int, dict[int, dict[str, float | None]]], ...] = ()

@@ -11,7 +11,7 @@ from collections.abc import Mapping, Sequence
 
 from crilx.metrics import MIN_IDEAL
 from crilx.report.collect import Run
-from crilx.report.intervals import ratio_interval, wilson
+from crilx.report.intervals import mean_interval, ratio_interval, wilson
 
 REFERENCE = "rehearsal"
 ENDS = ("success", "stop", "cap")
@@ -35,9 +35,7 @@ def pooled_success(runs: Sequence[Run], task: int | None = None) -> tuple[int, i
     """(successes, episodes) after the last stage over `runs`, for one task or all; None without episodes."""
     k = n = 0
     for r in runs:
-        if not r.final_episodes:
-            return None
-        for t, (ends, _) in r.final_episodes.items():
+        for t, (ends, _) in (r.final_episodes or {}).items():
             if task is None or t == task:
                 k += sum(e == "success" for e in ends)
                 n += len(ends)
@@ -68,7 +66,18 @@ def _proportion(runs: Sequence[Run], task: int | None = None) -> str:
 
 def _ratio(values: Sequence[float | None], ref: Sequence[float | None]) -> str:
     r = ratio_interval([v for v in values if v is not None], [v for v in ref if v is not None])
-    return "—" if r is None else f"{r[0]:.2f} [{r[1]:.2f}, {r[2]:.2f}]"
+    if r is None:
+        return "—"
+    return f"{r[0]:.2f} (1 seed)" if r[1] is None else f"{r[0]:.2f} [{r[1]:.2f}, {r[2]:.2f}]"
+
+
+def _over_seeds(values: Sequence[float | None]) -> str:
+    """Mean over seeds with its 95% t interval (seeds are the replicates)."""
+    vals = [v for v in values if v is not None]
+    if not vals:
+        return "—"
+    ci = mean_interval(vals)
+    return f"{vals[0]:.3f} (1 seed)" if ci is None else f"{ci[0]:.3f} [{ci[1]:.2f}, {ci[2]:.2f}]"
 
 
 def headline(runs_by_method: Mapping[str, Sequence[Run]]) -> str:
@@ -84,12 +93,13 @@ def headline(runs_by_method: Mapping[str, Sequence[Run]]) -> str:
     for method, runs in runs_by_method.items():
         s = [final_average(r, "success") for r in runs]
         a = [final_average(r, "accuracy") for r in runs]
-        lines.append(f"| {method} | {len(runs)} | {_proportion(runs)} | {_ratio(s, ref_s) if ref else '—'} | "
+        lines.append(f"| {method} | {len(runs)} | {_over_seeds(s)} | {_ratio(s, ref_s) if ref else '—'} | "
                      f"{_mean_std(a)} | {_ratio(a, ref_a) if ref else '—'} |")
     notes = [
         "",
-        "Final success: closed-loop episodes after the last task, pooled over seeds and tasks, with the Wilson "
-        "95% interval. Final accuracy: held-out action accuracy on all tasks, mean ± std over seeds. "
+        "Final success: closed-loop success on all tasks after the last task, mean over seeds with its 95% t "
+        "interval (seeds are the replicates). Final accuracy: held-out action accuracy on all tasks, mean ± std "
+        "over seeds. "
         "Ratios: mean over seeds against rehearsal's, with a 95% interval from resampling seeds; "
         f"'—' where rehearsal's figure is below {MIN_IDEAL} (a ratio over a figure near zero is noise).",
     ]
@@ -102,12 +112,14 @@ def success_table(runs_by_method: Mapping[str, Sequence[Run]], tasks: Sequence[s
     lines = ["| method | seeds | " + " | ".join(tasks) + " | all |",
              "| --- | ---: | " + " | ".join("---:" for _ in tasks) + " | ---: |"]
     for method, runs in runs_by_method.items():
-        cells = [_proportion(runs, j) for j in range(len(tasks))] + [_proportion(runs)]
+        cells = [_proportion(runs, j) for j in range(len(tasks))]
+        cells.append(_over_seeds([final_average(r, "success") for r in runs]))
         lines.append(f"| {method} | {len(runs)} | " + " | ".join(cells) + " |")
     if expert:
         lines.append("| expert | — | " + " | ".join(_fmt(v, 2) for v in expert) + f" | {_fmt(_final_mean(expert), 2)} |")
-    lines += ["", "Pooled successes / episodes over seeds after the last task, [Wilson 95% interval]; "
-              "expert: the scripted expert on the same evaluation resets."]
+    lines += ["", "Per task: successes / episodes pooled over seeds after the last task, [Wilson 95% interval]; all: "
+              "the mean over seeds of each seed's mean over tasks, [95% t interval over seeds]; expert: the "
+              "scripted expert on the same evaluation resets."]
     return "\n".join(lines) + "\n"
 
 
@@ -215,9 +227,10 @@ def memory_table(runs_by_method: Mapping[str, Sequence[Run]], tasks: Sequence[st
     if not rows:
         return None
     width = max(len(c) for _, _, c in rows)
-    heads = [f"after {tasks[k] if k < len(tasks) else k + 1}" for k in range(width)]
+    heads = [f"after stage {k + 1}" for k in range(width)]
     lines = ["| method | seeds | " + " | ".join(heads) + " |", "| --- | ---: | " + " | ".join("---:" for _ in heads) + " |"]
     lines += [f"| {m} | {n} | " + " | ".join(c + [""] * (width - len(c))) + " |" for m, n, c in rows]
-    lines += ["", "MB the method keeps between tasks (`memory_bytes` after each task: demonstrations for rehearsal, "
+    lines += ["", "MB the method keeps between tasks (`memory_bytes` after each stage, i.e. task; an offline run has "
+              "one stage over all tasks: demonstrations for rehearsal, "
               "generator, EMA copy, critics and predictor for the generative methods), mean over seeds."]
     return "\n".join(lines) + "\n"

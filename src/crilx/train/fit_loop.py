@@ -113,12 +113,14 @@ class FitLoop:
         with count="update", after every step); `log({"step": i + 1, **losses})` likewise, on every
         `log_every`-th step of this fit; `finish()`
         once after the last step, inside the timing (e.g. re-estimating batch-norm statistics).
-        The summary: the losses (see `reduce`), `steps`, `seconds`, the throughput under
+        The summary: the losses (see `reduce`), `steps`, `updates` (steps without a rollback) and
+        `samples` (updates x samples_per_step: what was really spent), `seconds`, the throughput under
         `rate_key`, and `recoveries` (the guard's rollbacks so far, over all fits).
         """
         if self.snapshot_at_start:
             self.guard.snapshot()
         record = _Means() if self.reduce == "mean" else _Last()
+        good = 0  # steps with no rollback: the updates this fit really made
         start = time.perf_counter()
         bar = progress_bar(range(steps), desc or self.desc, progress)
         for i in bar:
@@ -126,6 +128,7 @@ class FitLoop:
             metrics = step(self._step)
             if metrics:
                 record.add(metrics)
+            good += not self._rolled_back
             if self.count == "step":
                 if self._rolled_back:
                     continue
@@ -143,6 +146,8 @@ class FitLoop:
         return {
             **record.summary(),
             "steps": steps,
+            "updates": good,
+            "samples": good * samples_per_step,
             "seconds": seconds,
             self.rate_key: steps * samples_per_step / max(seconds, 1e-9),
             "recoveries": len(self.guard.recoveries),
