@@ -136,9 +136,9 @@ def bench_wgangp(steps: int, batch: int, device: torch.device, width: int) -> di
 
     def model_only() -> None:
         for i in range(steps):
-            gan._critic_step(real, task, i)
+            gan._critic_step(real, task)
             if (i + 1) % gan.n_critic == 0:
-                gan._generator_step(task, i)
+                gan._generator_step(task)
         _sync(device)
 
     model = _rate(steps * batch, model_only)
