@@ -9,7 +9,9 @@ from __future__ import annotations
 import statistics
 from collections.abc import Mapping, Sequence
 
+from crilx import metrics
 from crilx.metrics import MIN_IDEAL
+from crilx.report import tables
 from crilx.report.collect import Run
 from crilx.report.intervals import mean_interval, ratio_interval, wilson
 
@@ -17,18 +19,10 @@ REFERENCE = "rehearsal"
 ENDS = ("success", "stop", "cap")
 
 
-def _final_mean(row: Sequence[float | None]) -> float | None:
-    vals = [v for v in row if v is not None]
-    return sum(vals) / len(vals) if vals else None
-
-
-def _last_row(matrix) -> tuple:
-    rows = [r for r in matrix or () if any(v is not None for v in r)]
-    return rows[-1] if rows else ()
-
-
 def final_average(run: Run, metric: str) -> float | None:
-    return _final_mean(_last_row(run.matrix(metric)))
+    """The run's last row of R (or S) averaged over tasks: `metrics.final_average`, None without that metric."""
+    matrix = run.matrix(metric)
+    return metrics.final_average(matrix) if matrix else None
 
 
 def pooled_success(runs: Sequence[Run], task: int | None = None) -> tuple[int, int] | None:
@@ -44,15 +38,6 @@ def pooled_success(runs: Sequence[Run], task: int | None = None) -> tuple[int, i
 
 def _fmt(v: float | None, digits: int = 3) -> str:
     return "—" if v is None else f"{v:.{digits}f}"
-
-
-def _mean_std(values: Sequence[float | None]) -> str:
-    vals = [v for v in values if v is not None]
-    if not vals:
-        return "—"
-    if len(vals) == 1:
-        return f"{vals[0]:.3f}"
-    return f"{statistics.fmean(vals):.3f} ± {statistics.stdev(vals):.3f}"
 
 
 def _proportion(runs: Sequence[Run], task: int | None = None) -> str:
@@ -94,7 +79,7 @@ def headline(runs_by_method: Mapping[str, Sequence[Run]]) -> str:
         s = [final_average(r, "success") for r in runs]
         a = [final_average(r, "accuracy") for r in runs]
         lines.append(f"| {method} | {len(runs)} | {_over_seeds(s)} | {_ratio(s, ref_s) if ref else '—'} | "
-                     f"{_mean_std(a)} | {_ratio(a, ref_a) if ref else '—'} |")
+                     f"{tables.format_stat(tables.stat(a))} | {_ratio(a, ref_a) if ref else '—'} |")
     notes = [
         "",
         "Final success: closed-loop success on all tasks after the last task, mean over seeds with its 95% t "
@@ -116,7 +101,7 @@ def success_table(runs_by_method: Mapping[str, Sequence[Run]], tasks: Sequence[s
         cells.append(_over_seeds([final_average(r, "success") for r in runs]))
         lines.append(f"| {method} | {len(runs)} | " + " | ".join(cells) + " |")
     if expert:
-        lines.append("| expert | — | " + " | ".join(_fmt(v, 2) for v in expert) + f" | {_fmt(_final_mean(expert), 2)} |")
+        lines.append("| expert | — | " + " | ".join(_fmt(v, 2) for v in expert) + f" | {_fmt(tables.stat(expert).mean, 2)} |")
     lines += ["", "Per task: successes / episodes pooled over seeds after the last task, [Wilson 95% interval]; all: "
               "the mean over seeds of each seed's mean over tasks, [95% t interval over seeds]; expert: the "
               "scripted expert on the same evaluation resets."]
