@@ -163,9 +163,8 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
         state.global_step += steps
         with clock("replay_update"):
             models = parts.strategy.after_task(ctx, real, replay) or {}
-        fit = {**fit, "seconds": fit.get("seconds", 0.0) - stage_t.get("eval_curve", 0.0)}
-        state.spent.append({**_spent(stage, steps, parts.budget.batch_size, fit, replay, models),
-                            "memory_bytes": int(parts.strategy.memory_bytes())})
+        state.spent.append(_spent(stage, steps, parts.budget.batch_size, stage_t["policy_train"], replay, models,
+                                  parts.strategy.memory_bytes()))
         with clock("eval_accuracy"):
             row = parts.evaluator.accuracy_row(parts.trainer.policy, stage.learned, n)
         with clock("eval_success"):
@@ -234,11 +233,11 @@ def _replay_stats(stage: int, real: Trajectories, replay: Trajectories) -> dict[
             "replay_mean_len": float(replay.lengths.mean()) if replay.num_episodes else None}
 
 
-def _spent(stage: Stage, steps: int, batch: int, fit: dict[str, Any], replay: Trajectories,
-           models: dict[str, dict[str, Any]]) -> dict[str, Any]:
+def _spent(stage: Stage, steps: int, batch: int, policy_seconds: float, replay: Trajectories,
+           models: dict[str, dict[str, Any]], memory_bytes: int) -> dict[str, Any]:
     """What this stage consumed, so parity between methods can be read off results.json."""
     per_task = {str(int(t)): int(np.sum(replay.lengths[replay.task == t])) for t in np.unique(replay.task)}
     eps = {str(int(t)): int(np.sum(replay.task == t)) for t in np.unique(replay.task)}
     return {"stage": stage.index, "policy_updates": steps, "policy_samples": steps * batch,
-            "policy_seconds": float(fit.get("seconds", 0.0)),
-            "replay_frames_per_task": per_task, "replay_episodes_per_task": eps, "models": models}
+            "policy_seconds": float(policy_seconds), "replay_frames_per_task": per_task,
+            "replay_episodes_per_task": eps, "models": models, "memory_bytes": int(memory_bytes)}
