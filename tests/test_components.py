@@ -62,6 +62,9 @@ def test_every_option_of_every_group_composes_typed_and_builds(group, tmp_path):
     for option in group_options(group):
         if group == "method":
             cfg = tiny_config(tmp_path, option)
+        elif group == "policy":  # the tiny widths, one per conv of this encoder
+            convs = len(compose_config(["+method=finetune", f"policy={option}"]).policy.kernels)
+            cfg = tiny_config(tmp_path, "finetune", f"policy={option}", f"policy.channels={[8, 16, 16, 16][:convs]}")
         else:
             cfg = tiny_config(tmp_path, "finetune", f"{group}={option}")
         node = cfg[group]

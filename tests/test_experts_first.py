@@ -7,7 +7,7 @@ import pytest
 
 from crilx.experts import make_expert, step_cap
 from crilx.experts.base import run_expert
-from crilx.experts.tasks.reach import CLEARANCE, crossing_height
+from crilx.experts.tasks.reach import CROSSING, ray_point
 from crilx.sim.actions import STOP
 from crilx.sim.env import DiscreteEnv
 
@@ -41,10 +41,22 @@ def test_expert_is_versioned(task):
     assert isinstance(make_expert(task).version, str) and make_expert(task).version
 
 
-@pytest.mark.parametrize("start, goal", [(0.15, 0.05), (0.15, 0.12), (0.15, 0.16), (0.15, 0.3), (0.15, 0.22)])
-def test_reach_crossing_height_keeps_clear_of_goal(start, goal):
-    cross = crossing_height(start, goal)
-    assert abs(cross - goal) >= CLEARANCE - 1e-9
-    # no detour when the start height is already clear
-    if abs(start - goal) >= CLEARANCE:
-        assert cross == start
+def test_reach_ray_passes_through_the_goal_and_stays_on_its_pixel():
+    camera, goal = np.array([0.0, 0.5, 1.5]), np.array([0.07, 0.86, 0.12])
+    assert np.allclose(ray_point(camera, goal, goal[2]), goal)
+    high = ray_point(camera, goal, CROSSING)
+    assert high[2] == pytest.approx(CROSSING)
+    # a straight-down camera sees (x, y) / depth: the same for every point of the ray
+    for p in (high, ray_point(camera, goal, 0.2)):
+        assert np.allclose((p[:2] - camera[:2]) / (camera[2] - p[2]), (goal[:2] - camera[:2]) / (camera[2] - goal[2]))
+
+
+def test_reach_expert_rises_once_then_never_goes_up():
+    """Every decision is readable: the same rise from the start pose, then only down (the goal is below)."""
+    env = DiscreteEnv("reach-v3", render=False)
+    expert = make_expert("reach-v3")
+    for seed in SEEDS:
+        a = run_expert(env, expert, seed).actions
+        first_move = int(np.argmax(a != 5))  # 5: +z
+        assert first_move >= 10 and not np.any(a[first_move:] == 5), a.tolist()
+    env.close()

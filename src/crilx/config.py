@@ -49,7 +49,10 @@ class DataSchema:
 
 @dataclass
 class TrainSchema:
-    steps: int = 1500
+    # the policy's budget per task: `epochs` passes over the new task's demonstrations, or a fixed number of
+    # `steps`; exactly one of them is set (the other null)
+    steps: int | None = None
+    epochs: float | None = 100.0
     batch_size: int = 64
     lr: float = 1e-3
     curve_every: int = 100
@@ -73,6 +76,7 @@ class EvalSchema:
     workers: int = 2
     seed: int = 1000
     gifs: bool = True
+    stop_threshold: float | None = 0.5
 
 
 @dataclass
@@ -114,6 +118,7 @@ class AugmentSchema:
     noise_std: float = MISSING
     blur_p: float = MISSING
     blur_sigma: list[float] = MISSING
+    shift: int = 0
 
 
 @dataclass
@@ -121,6 +126,17 @@ class CNNPolicySchema:
     name: str = MISSING
     channels: list[int] = MISSING
     kernels: list[int] = MISSING
+    hidden: list[int] = MISSING
+    augment: AugmentSchema = field(default_factory=AugmentSchema)
+
+
+@dataclass
+class KeypointPolicySchema:
+    name: str = MISSING
+    channels: list[int] = MISSING
+    kernels: list[int] = MISSING
+    strides: list[int] = MISSING
+    keypoints: int = MISSING
     hidden: list[int] = MISSING
     augment: AugmentSchema = field(default_factory=AugmentSchema)
 
@@ -220,7 +236,7 @@ class MethodSchema:
 
 # config group -> option (the yaml file's stem) -> its schema, stored as /schema/<group>/<option>
 GROUP_SCHEMAS: dict[str, dict[str, type]] = {
-    "policy": {"cnn": CNNPolicySchema},
+    "policy": {"cnn": CNNPolicySchema, "coordconv": CNNPolicySchema, "keypoints": KeypointPolicySchema},
     "replay": {"finetune": ReplaySchema, "rehearsal": ReplaySchema, "joint": ReplaySchema, "tdgr": ReplaySchema,
                "dgr": DGRReplaySchema, "cril": CRILReplaySchema},
     "generator": {"wgangp": WGANGPSchema, "vae": VAESchema, "mocogan": MoCoGANSchema},

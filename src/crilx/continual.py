@@ -7,8 +7,9 @@ models on the same mix, evaluate every learned task, checkpoint, drop the data.
 
 from __future__ import annotations
 
+import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -69,15 +70,26 @@ class RunState:
 
 @dataclass
 class Budget:
-    """Policy updates per task: an offline stage over k tasks gets k times as many, so that the offline model
-    makes as many updates as a sequential method makes over the whole sequence."""
+    """Policy updates per task, the same for every method at every stage.
 
-    steps: int
+    With `epochs`, a task gets ceil(epochs x its demonstration frames / batch) updates: the paper's unit (800 epochs
+    at batch 1024), counted over the new task's real frames only, so that a method replaying more data does not
+    get more updates. With `steps`, every task gets that many. An offline stage over k tasks gets the sum over
+    its tasks, as many updates as a sequential method makes over the whole sequence.
+    """
+
+    steps: int | None
+    epochs: float | None
     batch_size: int
     curve_every: int
 
-    def stage_steps(self, stage: Stage) -> int:
-        return self.steps * len(stage.tasks)
+    def task_steps(self, frames: int) -> int:
+        if self.epochs is None:
+            return int(self.steps)
+        return max(1, math.ceil(self.epochs * frames / self.batch_size))
+
+    def stage_steps(self, stage: Stage, frames_per_task: Mapping[int, int]) -> int:
+        return sum(self.task_steps(frames_per_task[j]) for j in stage.tasks)
 
 
 @dataclass
@@ -152,7 +164,7 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
         mixed = Trajectories.concat([real, replay])
 
         state.task_boundaries.append(state.global_step)
-        steps = parts.budget.stage_steps(stage)
+        steps = parts.budget.stage_steps(stage, {j: real.of_task(j).num_frames for j in stage.tasks})
         curve_point = _curve_recorder(parts, state, stage, steps, stage_t)
         with clock("policy_train"):
             fit = parts.trainer.fit(
@@ -163,8 +175,8 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
         state.global_step += steps
         with clock("replay_update"):
             models = parts.strategy.after_task(ctx, real, replay) or {}
-        state.spent.append(_spent(stage, steps, parts.budget.batch_size, stage_t["policy_train"], replay, models,
-                                  parts.strategy.memory_bytes()))
+        state.spent.append(_spent(stage, steps, parts.budget.batch_size, stage_t["policy_train"], real, replay,
+                                  models, parts.strategy.memory_bytes()))
         with clock("eval_accuracy"):
             row = parts.evaluator.accuracy_row(parts.trainer.policy, stage.learned, n)
         with clock("eval_success"):
@@ -233,11 +245,12 @@ def _replay_stats(stage: int, real: Trajectories, replay: Trajectories) -> dict[
             "replay_mean_len": float(replay.lengths.mean()) if replay.num_episodes else None}
 
 
-def _spent(stage: Stage, steps: int, batch: int, policy_seconds: float, replay: Trajectories,
+def _spent(stage: Stage, steps: int, batch: int, policy_seconds: float, real: Trajectories, replay: Trajectories,
            models: dict[str, dict[str, Any]], memory_bytes: int) -> dict[str, Any]:
     """What this stage consumed, so parity between methods can be read off results.json."""
     per_task = {str(int(t)): int(np.sum(replay.lengths[replay.task == t])) for t in np.unique(replay.task)}
     eps = {str(int(t)): int(np.sum(replay.task == t)) for t in np.unique(replay.task)}
     return {"stage": stage.index, "policy_updates": steps, "policy_samples": steps * batch,
+            "policy_epochs": steps * batch / max(1, real.num_frames),  # passes over the stage's real frames
             "policy_seconds": float(policy_seconds), "replay_frames_per_task": per_task,
             "replay_episodes_per_task": eps, "models": models, "memory_bytes": int(memory_bytes)}

@@ -10,7 +10,7 @@ import random
 import resource
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -107,7 +107,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
 
     parts = build_parts(cfg, run_dir, digest)
     loop = LoopParts(parts.tasks, parts.stream, parts.trainer, parts.strategy, parts.evaluator, parts.logger,
-                     Budget(cfg.train.steps, cfg.train.batch_size, cfg.train.curve_every),
+                     Budget(cfg.train.steps, cfg.train.epochs, cfg.train.batch_size, cfg.train.curve_every),
                      parts.device, cfg.seed, run_dir, progress=cfg.progress)
 
     def on_stage_done(st: RunState) -> None:
@@ -172,6 +172,7 @@ def build_parts(cfg: DictConfig, run_dir: Path, digest: str) -> RunParts:
         eval_seed=cfg.eval.seed,
         make_env=lambda t: source.make_env(cfg, t), make_expert=source.make_expert, step_cap=source.step_cap,
         gifs=cfg.eval.gifs, cache_dir=Path(cfg.data.root), workers=cfg.eval.workers,
+        stop_threshold=cfg.eval.stop_threshold,
         worker_spec=WorkerSpec(policy_name, policy_kwargs,
                                cfg.task_sequence.name, OmegaConf.to_container(cfg, resolve=True)),
         progress=cfg.progress, log=logger.log, media=logger.video,
@@ -207,6 +208,7 @@ def results_of(cfg: DictConfig, parts: RunParts, digest: str, status: str) -> di
         "tasks": parts.tasks, "offline": bool(parts.strategy.offline), "status": status,
         "accuracy": st.accuracy, "success": st.success, "expert_success": parts.evaluator.expert_success,
         "curve": st.curve, "task_boundaries": st.task_boundaries, "replay_stats": st.replay_stats,
+        "demonstrations": {str(j): asdict(p) for j, p in sorted(st.profiles.items())},
         "spent": _spent_totals(st.spent, elapsed), "rollouts": st.rollouts,
         "timings": {**st.timings, "data_load": parts.data_seconds, "total": elapsed, "stages": st.stage_timings},
         "memory_bytes": kept,

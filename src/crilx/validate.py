@@ -50,13 +50,22 @@ def check_settings(cfg: DictConfig) -> None:
 
         if not torch.cuda.is_available():
             raise ConfigError("device=cuda but no CUDA device is available; allowed here: auto, cpu")
-    for key in ("data.train_episodes", "train.steps", "train.batch_size", "train.lr", "train.curve_every"):
+    for key in ("data.train_episodes", "train.batch_size", "train.lr", "train.curve_every"):
         _positive(cfg, key)
+    given = [k for k in ("steps", "epochs") if cfg.train.get(k) is not None]
+    for key in given:
+        _positive(cfg, f"train.{key}")
+    if len(given) != 1:
+        raise ConfigError(f"train.steps={cfg.train.steps} with train.epochs={cfg.train.epochs} is invalid; allowed: "
+                          "exactly one set, e.g. train.steps=N train.epochs=null or train.epochs=E train.steps=null")
     for key in ("data.heldout_episodes", "eval.episodes", "eval.final_episodes", "threads", "data.workers", "eval.workers",
                 "data.env.settle_steps", "data.env.msaa_samples") + tuple(
         f"budget.{k}" for k in cfg.budget
     ):
         _positive(cfg, key, allow_zero=True)
+    tau = cfg.eval.get("stop_threshold")
+    if tau is not None and not 0.0 < tau <= 1.0:
+        raise ConfigError(f"eval.stop_threshold={tau} is invalid; allowed: a probability in (0, 1], or null (argmax)")
     if cfg.data.env.frame_size != 64:
         raise ConfigError(f"data.env.frame_size={cfg.data.env.frame_size} is invalid; allowed: 64 (the models' input size)")
     if cfg.data.heldout_episodes < 1:

@@ -34,7 +34,8 @@ data:
     msaa_samples: 0     # anti-aliasing; off: 2.4x faster under OSMesa, and the reach goal is still 4-6 pixels
 
 train:
-  steps: 1500           # policy optimisation steps per task
+  epochs: 100           # policy budget per task: passes over the new task's demonstrations (same for every method)
+  steps: null           # or a fixed number of updates per task instead (then epochs: null)
   batch_size: 64
   lr: 1.0e-3
   curve_every: 100      # held-out accuracy on all learned tasks every K steps (forgetting curve)
@@ -57,6 +58,8 @@ eval:
                         # both 0 turn closed-loop evaluation off
   workers: 2
   seed: 1000            # evaluation resets are drawn apart from the demonstrations'
+  stop_threshold: 0.5   # in closed loop the policy stops only when p(stop) >= this, else makes its likeliest move;
+                        # null: plain argmax. Success is Meta-World's flag either way (crilx.eval.success)
   gifs: true
 
 hydra:

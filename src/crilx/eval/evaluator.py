@@ -47,8 +47,10 @@ class Evaluator:
         progress: bool = False,
         log: Callable[[dict], None] | None = None,
         media: Callable[[str, Path], None] | None = None,
+        stop_threshold: float | None = None,
     ) -> None:
         self.stream = stream
+        self.stop_threshold = stop_threshold  # the policy's closed-loop stop rule (crilx.eval.success)
         self.task_names = task_names
         self.device = device
         self.episodes = episodes  # rollouts per learned task after an intermediate stage
@@ -94,7 +96,7 @@ class Evaluator:
     def _job(self, task: int, episodes: int) -> RolloutJob:
         name = self.task_names[task]
         cap = self.step_cap(name) if self.step_cap else 100
-        return RolloutJob(name, eval_seeds(self.eval_seed, name, episodes), cap)
+        return RolloutJob(name, eval_seeds(self.eval_seed, name, episodes), cap, self.stop_threshold)
 
     def success_row(
         self, policy: torch.nn.Module, learned: list[int], n: int, run_dir: Path, stage: int, final: bool = False

@@ -12,6 +12,7 @@ import torch
 
 from crilx.data.seeds import episode_seed
 from crilx.frames import uint8_to_float
+from crilx.sim.actions import STOP
 from crilx.sim.rollout import Episode, rollout
 
 
@@ -20,25 +21,46 @@ class RolloutJob:
     task: str
     seeds: tuple[int, ...]
     cap: int
+    stop_threshold: float | None = None  # see closed_loop_action
+
+
+def closed_loop_action(logits: torch.Tensor, stop_threshold: float | None) -> int:
+    """The move a policy makes in the simulator: its most likely action, except that it stops only when
+    p(stop) >= `stop_threshold` (None: plain argmax) and otherwise makes its most likely move.
+
+    Meta-World ends an episode the moment it reports success, so a stop can never add a success; it can only end
+    an episode early. A demonstration holds one stop, on the success frame, which looks almost like the frames
+    before it, so an argmax policy stops a move or two short. The threshold asks for a confident stop; it does
+    not change which episodes Meta-World counts as successes.
+    """
+    if stop_threshold is None:
+        return int(logits.argmax(-1).item())
+    p = logits.softmax(-1).reshape(-1)
+    if float(p[STOP]) >= stop_threshold:
+        return STOP
+    moves = p.clone()
+    moves[STOP] = -1.0
+    return int(moves.argmax().item())
 
 
 def eval_seeds(base: int, task: str, episodes: int) -> tuple[int, ...]:
     return tuple(episode_seed(base, task, "eval", k) for k in range(episodes))
 
 
-def policy_actor(policy: torch.nn.Module, device: torch.device) -> Callable[[Any, np.ndarray], int]:
+def policy_actor(policy: torch.nn.Module, device: torch.device,
+                 stop_threshold: float | None = None) -> Callable[[Any, np.ndarray], int]:
     policy.eval()
 
     @torch.inference_mode()
     def act(env: Any, frame: np.ndarray) -> int:
         x = uint8_to_float(torch.from_numpy(np.ascontiguousarray(frame))[None].to(device))
-        return int(policy(x).argmax(1).item())
+        return closed_loop_action(policy(x)[0], stop_threshold)
 
     return act
 
 
 def run_policy(env: Any, policy: torch.nn.Module, device: torch.device, job: RolloutJob) -> list[Episode]:
-    act = policy_actor(policy, device)
+    act = policy_actor(policy, device, job.stop_threshold)
     return [rollout(env, act, s, job.cap) for s in job.seeds]
 
 
@@ -113,7 +135,8 @@ class RolloutPool:
         futures = []
         for job in jobs:
             chunks = [job.seeds[i :: self.workers] for i in range(self.workers)]
-            futures.append([self.pool.submit(_worker_rollouts, RolloutJob(job.task, c, job.cap), state)
+            futures.append([self.pool.submit(_worker_rollouts, RolloutJob(job.task, c, job.cap, job.stop_threshold),
+                                             state)
                             for c in chunks if c])
         out = []
         for job, fs in zip(jobs, futures):

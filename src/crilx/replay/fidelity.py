@@ -40,12 +40,16 @@ class TaskProfile:
     actions: tuple[int, ...]  # action histogram of its training demonstrations
     length_mean: float
     length_std: float
+    length_min: int = 0
+    length_max: int = 0
+    episodes: int = 0
 
     @staticmethod
     def of(real: Trajectories) -> TaskProfile:
         lengths = real.lengths.astype(float)
         hist = np.bincount(real.actions, minlength=NUM_ACTIONS)
-        return TaskProfile(tuple(int(v) for v in hist), float(lengths.mean()), float(lengths.std()))
+        return TaskProfile(tuple(int(v) for v in hist), float(lengths.mean()), float(lengths.std()),
+                           int(lengths.min()), int(lengths.max()), int(real.num_episodes))
 
 
 def feature_net(seed: int = FEATURE_SEED) -> nn.Module:

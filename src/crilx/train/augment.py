@@ -2,7 +2,9 @@
 
 Random erasing, colour jitter, Gaussian noise and Gaussian blur, each drawn per
 image but applied to the whole batch at once: no per-image Python or PIL, so the
-augmentations never become the bottleneck of policy training.
+augmentations never become the bottleneck of policy training. A random shift of a
+few pixels (off in the paper's settings) moves the gripper and its target together,
+so it keeps the label of every decision that hinges on where one is from the other.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ class AugmentConfig:
     noise_std: float = 0.02
     blur_p: float = 0.3
     blur_sigma: tuple[float, float] = (0.1, 1.0)
+    shift: int = 0  # largest translation in pixels (edges replicated); 0: none
 
 
 def _uniform(n: int, lo: float, hi: float, g: torch.Generator, device: torch.device) -> torch.Tensor:
@@ -75,8 +78,23 @@ def gaussian_blur(x: torch.Tensor, p: float, sigma: tuple[float, float], g: torc
     return torch.where(on, y, x)
 
 
+def random_shift(x: torch.Tensor, pad: int, g: torch.Generator) -> torch.Tensor:
+    """Translate each image by up to `pad` pixels on each axis, replicating the edges (one gather for the batch)."""
+    b, c, h, w = x.shape
+    dev = x.device
+    padded = F.pad(x, (pad, pad, pad, pad), mode="replicate")
+    dy = torch.randint(0, 2 * pad + 1, (b,), generator=g, device=dev)
+    dx = torch.randint(0, 2 * pad + 1, (b,), generator=g, device=dev)
+    rows = (dy[:, None] + torch.arange(h, device=dev))[:, :, None]  # (B, H, 1)
+    cols = (dx[:, None] + torch.arange(w, device=dev))[:, None, :]  # (B, 1, W)
+    out = padded[torch.arange(b, device=dev)[:, None, None], :, rows, cols]  # (B, H, W, C)
+    return out.permute(0, 3, 1, 2).contiguous()
+
+
 def augment(x: torch.Tensor, cfg: AugmentConfig, g: torch.Generator) -> torch.Tensor:
     """x: (B, 3, 64, 64) float in [-1, 1] -> augmented, same shape and range."""
+    if cfg.shift > 0:
+        x = random_shift(x, cfg.shift, g)
     if cfg.jitter > 0:
         x = colour_jitter(x, cfg.jitter, g)
     if cfg.blur_p > 0:

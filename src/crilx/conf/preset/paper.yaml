@@ -8,7 +8,8 @@ data:
   train_episodes: 100
   heldout_episodes: 10
 train:
-  steps: 20000          # about 800 epochs over a task's ~5000 frames plus its replay, at batch 1024
+  epochs: 800           # the paper's 800 epochs at batch 1024 (over the new task's ~5000 frames: ~3900 updates)
+  steps: null
   batch_size: 1024
   curve_every: 1000
 budget:

@@ -10,6 +10,7 @@ data:
   heldout_episodes: 5
 train:
   steps: 400
+  epochs: null
   batch_size: 32
   curve_every: 50
 budget:

@@ -9,6 +9,7 @@ data:
   heldout_episodes: 2
 train:
   steps: 60
+  epochs: null
   batch_size: 32
   curve_every: 20
 budget:

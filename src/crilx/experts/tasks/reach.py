@@ -1,13 +1,21 @@
 """reach-v3: move the gripper to the goal (the red dot).
 
-Success is a 5 cm ball around the goal, so a plain x-y-z path can enter it during
-the horizontal leg after as few as 19 moves, shorter than any of the paper's reach
-demonstrations (at least 23 frames). Crossing over at a height at least `CLEARANCE`
-from the goal's keeps the ball out of reach until the final vertical leg: every
-episode then spans the whole horizontal distance (at least 20 moves along y, since
-goals lie 20-30 cm beyond the start) plus a few vertical moves. The crossing height
-is the start height when that is already clear, else the clear height nearer to it,
-so the detour stays small.
+The paper's expert moves x, then y, then z straight to the goal. From the top view
+that last leg is not readable: the camera looks straight down, so a goal's height
+only shifts where its dot lands (by about as much as 5 cm of depth does), and
+whether to go up or down at the end hinges on it. Over 60 resets 68% of the paper's
+paths need a z leg, 66% of those upward.
+
+This expert plans so that every decision is in the frame:
+1. rise to `CROSSING` (the goals' highest), the same moves from the same start pose on
+   every reset;
+2. move in x, then y, until the gripper sits on the camera ray through the goal: there
+   the gripper hides the dot, which is what the frame shows;
+3. descend along that ray, always -z, with a y (or x) move whenever the ray has drifted
+   more than the tolerance away, until Meta-World reports success (5 cm from the goal).
+The gripper is above the goal the whole time, so "down" is always right once the dot
+is covered. Lengths stay inside the paper's 23 to 124 frames (see
+`experiments/ceiling/`).
 """
 
 from __future__ import annotations
@@ -20,33 +28,46 @@ from crilx.experts.base import EXPERTS
 from crilx.experts.waypoint import Waypoint, WaypointExpert
 from crilx.sim.env import DiscreteEnv
 
-# beyond the 5 cm success radius even with 1 cm slack on each axis
-CLEARANCE = 0.08
-# lowest crossing height of the tool-centre point that keeps the fingers off the table
-LOWEST = 0.06
+# the highest goal Meta-World draws for reach-v3; crossing here keeps every goal at or below the gripper
+CROSSING = 0.34
 
 
 def _goal(env: DiscreteEnv) -> np.ndarray:
     return np.asarray(env.unwrapped._target_pos, np.float64)
 
 
-def crossing_height(start_z: float, goal_z: float) -> float:
-    """The height nearest `start_z` that is at least CLEARANCE from `goal_z` (and not below LOWEST)."""
-    if abs(start_z - goal_z) >= CLEARANCE:
-        return start_z
-    below = goal_z - CLEARANCE
-    if start_z < goal_z and below >= LOWEST:
-        return below
-    return goal_z + CLEARANCE
+def _camera(env: DiscreteEnv) -> np.ndarray:
+    """Position of the env's rendering camera (the top view looks straight down from it)."""
+    import mujoco
+
+    model = env.unwrapped.model
+    cam = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, env.settings.camera)
+    return np.asarray(model.cam_pos[cam], np.float64)
+
+
+def ray_point(camera: np.ndarray, goal: np.ndarray, z: float) -> np.ndarray:
+    """The point at height `z` on the line from the camera through the goal (where the dot is hidden)."""
+    s = (camera[2] - z) / (camera[2] - goal[2])
+    return camera + s * (goal - camera)
 
 
 @EXPERTS.register("reach-v3")
 @dataclass
 class ReachExpert(WaypointExpert):
-    version: str = "2"
+    version: str = "3"
 
     def plan(self, env: DiscreteEnv) -> list[Waypoint]:
-        goal = _goal(env)
-        cross = crossing_height(float(env.tcp[2]), float(goal[2]))
-        over = np.array([goal[0], goal[1], cross])
-        return [Waypoint(lambda e: over, order="zxy"), Waypoint(_goal, order="z")]
+        goal, cam = _goal(env), _camera(env)
+        start = env.tcp
+        risen = np.array([start[0], start[1], CROSSING])
+        over = ray_point(cam, goal, CROSSING)
+
+        def down_the_ray(e: DiscreteEnv) -> np.ndarray:
+            on_ray = ray_point(cam, goal, max(float(e.tcp[2]), float(goal[2])))
+            return np.array([on_ray[0], on_ray[1], goal[2]])
+
+        return [
+            Waypoint(lambda e: risen, order="z"),
+            Waypoint(lambda e: over, order="xy"),
+            Waypoint(down_the_ray, order="yxz"),
+        ]

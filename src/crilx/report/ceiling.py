@@ -1,0 +1,108 @@
+"""The imitation ceiling: per task, a policy trained on that task alone, read beside the scripted expert.
+
+Every continual figure is bounded by how well one task can be imitated at all; this table says it per task and
+per number of demonstrations, with the episode end reasons that say how the misses happen.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from crilx.report.intervals import wilson
+
+# the paper's demonstration lengths (frames), over its ten tasks
+PAPER_LENGTHS = (23, 124)
+
+
+@dataclass(frozen=True)
+class CeilingCell:
+    """One single-task run: `task`, trained on `demos` demonstrations (seed `seed`)."""
+
+    task: str
+    demos: int
+    seed: int
+    accuracy: float
+    ends: tuple[str, ...]
+    lengths: tuple[int, ...]
+    expert: float | None
+    demo_lengths: dict[str, float]
+    epochs: float
+    seconds: float
+
+    @property
+    def successes(self) -> int:
+        return self.ends.count("success")
+
+    @property
+    def success(self) -> float:
+        return self.successes / len(self.ends) if self.ends else float("nan")
+
+
+def cell_of(results: dict[str, Any]) -> CeilingCell:
+    """A single-task run's results.json (one task, offline or not) read as a ceiling cell."""
+    if len(results["tasks"]) != 1:
+        raise ValueError(f"a ceiling run has one task; this one has {len(results['tasks'])}")
+    final = results["rollouts"][-1]["episodes"]["0"] if results.get("rollouts") else {"end": [], "length": []}
+    demo = results.get("demonstrations", {}).get("0", {})
+    spent = results["spent"]
+    return CeilingCell(
+        task=results["tasks"][0], demos=int(results["config"]["data"]["train_episodes"]), seed=int(results["seed"]),
+        accuracy=float(results["accuracy"][-1][0]), ends=tuple(final["end"]), lengths=tuple(final["length"]),
+        expert=(results.get("expert_success") or [None])[0],
+        demo_lengths={k: demo[k] for k in ("length_mean", "length_min", "length_max") if k in demo},
+        epochs=float(sum(s.get("policy_epochs", 0.0) for s in spent["stages"])),
+        seconds=float(spent["stages"][-1]["policy_seconds"]),
+    )
+
+
+def collect(root: Path) -> list[CeilingCell]:
+    cells = []
+    for path in sorted(Path(root).glob("**/results.json")):
+        r = json.loads(path.read_text())
+        if r.get("status") == "complete" and len(r.get("tasks", [])) == 1:
+            cells.append(cell_of(r))
+    return cells
+
+
+def _fmt_success(c: CeilingCell) -> str:
+    ci = wilson(c.successes, len(c.ends))
+    return f"{c.success:.2f} [{ci[0]:.2f}, {ci[1]:.2f}]" if ci else "—"
+
+
+def _ends(c: CeilingCell) -> str:
+    return "/".join(str(c.ends.count(k)) for k in ("success", "stop", "cap"))
+
+
+def table(cells: Iterable[CeilingCell], task_order: Sequence[str] | None = None) -> str:
+    """Markdown: a row per task, a column group per number of demonstrations (seed 0 of each)."""
+    cells = [c for c in cells if c.seed == min(x.seed for x in cells)] if cells else []
+    by = {(c.task, c.demos): c for c in cells}
+    tasks = list(task_order or dict.fromkeys(c.task for c in cells))
+    tasks = [t for t in tasks if any(k[0] == t for k in by)]
+    sizes = sorted({c.demos for c in cells})
+    head = ["task", "expert", "demo length mean [min, max]"]
+    for n in sizes:
+        head += [f"{n} demos: accuracy", f"{n}: success [95%]", f"{n}: ends s/stop/cap"]
+    lines = ["| " + " | ".join(head) + " |", "| " + " | ".join(["---"] + ["---:"] * (len(head) - 1)) + " |"]
+    for t in tasks:
+        first = next(by[(t, n)] for n in sizes if (t, n) in by)
+        d = first.demo_lengths
+        length = f"{d['length_mean']:.1f} [{d['length_min']}, {d['length_max']}]" if d else "—"
+        expert = f"{first.expert:.2f}" if first.expert is not None else "—"
+        row = [t, expert, length]
+        for n in sizes:
+            c = by.get((t, n))
+            row += [f"{c.accuracy:.3f}", _fmt_success(c), _ends(c)] if c else ["", "", ""]
+        lines.append("| " + " | ".join(row) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def summary(cells: Iterable[CeilingCell]) -> list[dict[str, Any]]:
+    return [{"task": c.task, "demos": c.demos, "seed": c.seed, "accuracy": c.accuracy, "success": c.success,
+             "success_interval": wilson(c.successes, len(c.ends)), "ends": list(c.ends), "lengths": list(c.lengths),
+             "expert": c.expert, "demo_lengths": c.demo_lengths, "epochs": c.epochs, "policy_seconds": c.seconds}
+            for c in cells]

@@ -1,0 +1,105 @@
+"""Imitation that can succeed: the closed-loop stop rule, the policy budget in epochs, the registered policy
+encoders and the single-task ceiling table."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+import torch
+
+from conftest import run_tiny, tiny_config
+from crilx.config import ConfigError
+from crilx.continual import Budget, Stage
+from crilx.eval.success import closed_loop_action
+from crilx.models.policy import POLICIES
+from crilx.report import ceiling
+from crilx.sim.actions import STOP
+from crilx.validate import validate
+
+
+def _logits(p):
+    return torch.log(torch.tensor(p))
+
+
+def test_a_stop_below_the_threshold_becomes_the_likeliest_move():
+    p = [0.45, 0.05, 0.05, 0.30, 0.05, 0.05, 0.05]
+    assert closed_loop_action(_logits(p), None) == STOP  # plain argmax stops
+    assert closed_loop_action(_logits(p), 0.5) == 3  # +y, the likeliest move
+    assert closed_loop_action(_logits([0.6, 0.1, 0.1, 0.05, 0.05, 0.05, 0.05]), 0.5) == STOP
+    assert closed_loop_action(_logits([0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.7]), 0.5) == 6
+
+
+def test_epochs_give_every_method_the_same_updates_per_task_and_joint_their_sum():
+    b = Budget(steps=None, epochs=10, batch_size=32, curve_every=50)
+    frames = {0: 1000, 1: 333, 2: 64}
+    per_task = [b.stage_steps(Stage(i, [i], [i]), frames) for i in range(3)]
+    assert per_task == [math.ceil(10 * 1000 / 32), math.ceil(10 * 333 / 32), 20]
+    assert b.stage_steps(Stage(0, [0, 1, 2], [0, 1, 2]), frames) == sum(per_task)
+    assert Budget(steps=7, epochs=None, batch_size=32, curve_every=5).stage_steps(Stage(0, [0, 1], [0, 1]), frames) == 14
+
+
+def test_a_run_in_epochs_records_the_updates_and_epochs_it_made(tmp_path):
+    out = run_tiny(tmp_path, "finetune", "train.steps=null", "train.epochs=2", "eval.episodes=0",
+                   "eval.final_episodes=0")
+    for stage, demo in zip(out["spent"]["stages"], out["demonstrations"].values()):
+        frames = demo["length_mean"] * demo["episodes"]
+        assert stage["policy_updates"] == math.ceil(2 * frames / out["config"]["train"]["batch_size"])
+        batch = out["config"]["train"]["batch_size"]
+        assert 2 <= stage["policy_epochs"] < 2 + batch / frames  # ceil: at most one batch over
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["train.epochs=5"], "exactly one set"),
+    (["train.steps=null"], "exactly one set"),
+    (["train.steps=null", "train.epochs=-1"], "train.epochs=-1.0 is invalid"),
+    (["eval.stop_threshold=1.5"], "eval.stop_threshold=1.5 is invalid"),
+])
+def test_bad_budget_or_stop_rule_is_refused(tmp_path, extra, message):
+    cfg = tiny_config(tmp_path, "finetune", *extra)
+    with pytest.raises(ConfigError, match=message.replace("(", r"\(")):
+        validate(cfg)
+
+
+@pytest.mark.parametrize("name", ["cnn", "coordconv", "keypoints"])
+def test_every_policy_encoder_learns_where_a_dot_is(name):
+    """The tasks' decisions hinge on positions: each encoder must tell a dot left of centre from one right of it."""
+    torch.manual_seed(0)
+    policy = POLICIES.build(name)
+    opt = torch.optim.Adam(policy.parameters(), lr=2e-3)
+
+    def batch(n=32):
+        x = torch.full((n, 3, 64, 64), -1.0)
+        col = torch.randint(8, 56, (n,))
+        for i, c in enumerate(col.tolist()):
+            x[i, 0, 30:33, c:c + 3] = 1.0
+        return x, (col >= 32).long() + 1  # class 1 left of centre, class 2 right of it
+    for _ in range(150):
+        x, y = batch()
+        loss = torch.nn.functional.cross_entropy(policy(x), y)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+    x, y = batch(200)
+    assert (policy(x).argmax(1) == y).float().mean() > 0.9
+
+
+def _results(task, demos, ends, seed=0):
+    return {"tasks": [task], "seed": seed, "status": "complete", "config": {"data": {"train_episodes": demos}},
+            "accuracy": [[0.9]], "expert_success": [1.0],
+            "rollouts": [{"stage": 0, "episodes": {"0": {"end": ends, "length": [40] * len(ends)}}}],
+            "demonstrations": {"0": {"length_mean": 45.0, "length_min": 30, "length_max": 60, "episodes": demos}},
+            "spent": {"stages": [{"policy_epochs": 50.0, "policy_seconds": 12.0}]}}
+
+
+def test_ceiling_table_reads_success_intervals_and_end_reasons():
+    cells = [ceiling.cell_of(_results("reach-v3", 20, ["success"] * 27 + ["stop", "cap", "cap"])),
+             ceiling.cell_of(_results("reach-v3", 100, ["success"] * 30)),
+             ceiling.cell_of(_results("drawer-open-v3", 20, ["success"] * 15 + ["stop"] * 15))]
+    text = ceiling.table(cells, ["reach-v3", "drawer-open-v3"])
+    reach, drawer = text.splitlines()[2], text.splitlines()[3]
+    assert "0.90 [0.74, 0.97]" in reach and "27/1/2" in reach and "1.00 [0.89, 1.00]" in reach
+    assert "45.0 [30, 60]" in reach
+    assert "0.50 [0.33, 0.67]" in drawer and "15/15/0" in drawer
+    with pytest.raises(ValueError, match="one task"):
+        ceiling.cell_of({**_results("reach-v3", 20, []), "tasks": ["a", "b"]})
