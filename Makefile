@@ -8,7 +8,7 @@ METHODS ?= cril,cril_vae,dgr,tdgr,finetune,rehearsal,joint
 SEEDS   ?= 0,1,2,3,4
 OUT     ?= multirun
 
-.PHONY: help setup system-deps run test test-all smoke sweep record paper-tables bench lint format clean
+.PHONY: help setup system-deps run test test-all smoke sweep record paper-tables ceiling bench lint format clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*##' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-14s %s\n", $$1, $$2}'
@@ -46,6 +46,10 @@ record: setup  ## copy finished runs' results.json from $(OUT)/$(SWEEP) into the
 
 paper-tables: setup  ## rebuild experiments/$(SWEEP)/ (tables, figures) and the README's table from the committed record
 	$(BIN)/crilx-report experiments/$(SWEEP)/runs --out experiments/$(SWEEP) --readme README.md
+
+ceiling: setup  ## each of the ten tasks imitated alone, 20 and 100 demonstrations -> experiments/ceiling (rerun resumes)
+	$(BIN)/crilx-ceiling --demos 20,100 --table experiments/ceiling task_sequence.limit=null progress=false \
+		out_root=$(OUT)
 
 bench: setup  ## throughput figures on this machine -> bench.json
 	$(BIN)/python -m crilx.bench --sweep $(OUT)/$(SWEEP)

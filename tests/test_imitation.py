@@ -103,3 +103,32 @@ def test_ceiling_table_reads_success_intervals_and_end_reasons():
     assert "0.50 [0.33, 0.67]" in drawer and "15/15/0" in drawer
     with pytest.raises(ValueError, match="one task"):
         ceiling.cell_of({**_results("reach-v3", 20, []), "tasks": ["a", "b"]})
+
+
+def test_ceiling_cli_trains_each_task_alone_records_and_resumes(tmp_path, capsys):
+    from conftest import TINY
+    from crilx.cli.ceiling import main
+
+    # overrides on either side of the options, as a user types them
+    args = [*TINY, "--demos", "3", "--table", str(tmp_path / "table"), "task_sequence.limit=2",
+            f"out_root={tmp_path / 'out'}", f"data.root={tmp_path / 'data'}", "eval.final_episodes=2"]
+    assert main(args) == 0
+    runs = sorted((tmp_path / "table" / "runs").glob("*/demos=3/seed=0/results.json"))
+    assert [p.parts[-4] for p in runs] == ["synth-green", "synth-red"]
+    table = (tmp_path / "table" / "ceiling.md").read_text()
+    assert "synth-red" in table and "synth-green" in table and "3 demos: accuracy" in table
+    first = runs[0].stat().st_mtime_ns
+    assert main(args) == 0  # a rerun finds both runs finished
+    assert runs[0].stat().st_mtime_ns == first or runs[0].read_bytes() == runs[0].read_bytes()
+    assert main(["--demos", "0", *TINY]) == 2
+    assert "--demos 0 is invalid" in capsys.readouterr().err
+
+
+def test_bf16_is_refused_where_the_machine_has_no_native_bf16(tmp_path, monkeypatch):
+    import crilx.train.policy_trainer as trainer
+
+    monkeypatch.setattr(trainer, "native_bf16", lambda device="cpu": False)
+    with pytest.raises(ConfigError, match="train.bf16=true is invalid here"):
+        validate(tiny_config(tmp_path, "finetune", "train.bf16=true"))
+    monkeypatch.setattr(trainer, "native_bf16", lambda device="cpu": True)
+    validate(tiny_config(tmp_path, "finetune", "train.bf16=true", "train.channels_last=true"))

@@ -56,6 +56,8 @@ class TrainSchema:
     batch_size: int = 64
     lr: float = 1e-3
     curve_every: int = 100
+    channels_last: bool = False
+    bf16: bool = False
 
 
 @dataclass
@@ -76,7 +78,7 @@ class EvalSchema:
     workers: int = 2
     seed: int = 1000
     gifs: bool = True
-    stop_threshold: float | None = 0.5
+    stop_threshold: float | None = 0.9
 
 
 @dataclass

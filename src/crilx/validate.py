@@ -63,6 +63,15 @@ def check_settings(cfg: DictConfig) -> None:
         f"budget.{k}" for k in cfg.budget
     ):
         _positive(cfg, key, allow_zero=True)
+    if cfg.train.bf16:
+        import torch
+
+        from crilx.train.policy_trainer import native_bf16
+
+        device = cfg.device if cfg.device != "auto" else ("cuda" if torch.cuda.is_available() else "cpu")
+        if not native_bf16(device):
+            raise ConfigError("train.bf16=true is invalid here: this machine has no native bf16 (AMX, AVX-512 BF16 "
+                              "or a bf16 GPU), where autocast is slower than fp32; allowed: train.bf16=false")
     tau = cfg.eval.get("stop_threshold")
     if tau is not None and not 0.0 < tau <= 1.0:
         raise ConfigError(f"eval.stop_threshold={tau} is invalid; allowed: a probability in (0, 1], or null (argmax)")

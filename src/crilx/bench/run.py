@@ -15,18 +15,44 @@ import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import torch
+from torch.utils.flop_counter import FlopCounterMode
 
 from crilx.io import atomic_write_json
+
+if TYPE_CHECKING:
+    from crilx.train.policy_trainer import PolicyTrainer
 
 
 def _rate(n: float, fn: Callable[[], Any]) -> float:
     t = time.perf_counter()
     fn()
     return n / (time.perf_counter() - t)
+
+
+class _TotalOnly:
+    """Stands in for FlopCounterMode's per-module tracker, whose hooks make `autograd.grad` on a leaf input fail
+    (pytorch/pytorch#131753; the critic's gradient penalty is one): only the total is counted here."""
+
+    parents = frozenset({"Global"})
+
+    def __enter__(self) -> _TotalOnly:
+        return self
+
+    def __exit__(self, *args: object) -> None:
+        return None
+
+
+def _flops(fn: Callable[[], Any]) -> int:
+    """FLOPs of one call of fn as torch counts them (convs and matmuls, forward and backward)."""
+    counter = FlopCounterMode(display=False)
+    counter.mod_tracker = _TotalOnly()
+    with counter:
+        fn()
+    return counter.get_total_flops()
 
 
 def _fake(n: int, tasks: int = 2, seed: int = 0):
@@ -74,6 +100,42 @@ def bench_collection(frames: int) -> dict[str, Any]:
             "note": "one worker; collect also steps the physics (21 env steps per frame) and builds the env once"}
 
 
+def conv_limit(reps: int, device: torch.device, batch: int = 64) -> dict[str, Any]:
+    """FLOP/s of a large conv's forward+backward in fp32, measured now: what this device reaches on conv work.
+
+    Conv2d(64, 128, 3, padding=1) on (batch, 64, 32, 32) with the input's gradient too (an inner layer's
+    backward); the training figures are set against it as a share of the machine's own limit.
+    """
+    conv = torch.nn.Conv2d(64, 128, 3, padding=1).to(device)
+    x = torch.randn(batch, 64, 32, 32, device=device, requires_grad=True)
+
+    def step() -> None:
+        torch.autograd.grad(conv(x).sum(), [x, *conv.parameters()])
+
+    flops = _flops(step)
+    step()  # warm-up: kernel choice
+    _sync(device)
+    rate = _rate(reps, lambda: ([step() for _ in range(reps)], _sync(device)))
+    return {"flop_s": rate * flops, "flops_per_step": flops, "reps": reps,
+            "shape": f"Conv2d(64,128,3,padding=1) fwd+bwd on ({batch},64,32,32) float32"}
+
+
+def _policy_model_step(trainer: PolicyTrainer, x: torch.Tensor, y: torch.Tensor) -> None:
+    """One update of the trainer's policy on tensors already in memory, in the trainer's format and precision."""
+    trainer.optimizer.zero_grad(set_to_none=True)
+    trainer._loss(x, y).backward()
+    trainer.optimizer.step()
+
+
+def _policy_model_rate(trainer: PolicyTrainer, steps: int, batch: int, device: torch.device) -> float:
+    x = torch.rand(batch, 3, 64, 64, device=device) * 2 - 1
+    y = torch.randint(0, 7, (batch,), device=device)
+    for _ in range(2):  # warm-up: kernel choice for this format and precision
+        _policy_model_step(trainer, x, y)
+    _sync(device)
+    return _rate(steps * batch, lambda: ([_policy_model_step(trainer, x, y) for _ in range(steps)], _sync(device)))
+
+
 def bench_policy(steps: int, batch: int, device: torch.device) -> dict[str, Any]:
     from crilx.models.policy import CNNPolicy
     from crilx.train.augment import AugmentConfig
@@ -83,19 +145,39 @@ def bench_policy(steps: int, batch: int, device: torch.device) -> dict[str, Any]
     trainer = PolicyTrainer(CNNPolicy(), 1e-3, AugmentConfig(), device, seed=0)
     trainer.fit(data, 3, batch)
     pipeline = _rate(steps * batch, lambda: trainer.fit(data, steps, batch))
-    policy, opt = trainer.policy, trainer.optimizer
+    model = _policy_model_rate(trainer, steps, batch, device)
     x = torch.rand(batch, 3, 64, 64, device=device) * 2 - 1
     y = torch.randint(0, 7, (batch,), device=device)
+    flops = _flops(lambda: _policy_model_step(trainer, x, y)) / batch
+    return {"pipeline_samples_s": pipeline, "model_samples_s": model, "ratio": pipeline / model, "batch": batch,
+            "flops_per_sample": flops}
 
-    def model_only() -> None:
-        for _ in range(steps):
-            opt.zero_grad(set_to_none=True)
-            torch.nn.functional.cross_entropy(policy(x), y).backward()
-            opt.step()
-        _sync(device)
 
-    model = _rate(steps * batch, model_only)
-    return {"pipeline_samples_s": pipeline, "model_samples_s": model, "ratio": pipeline / model, "batch": batch}
+def bench_policy_precision(steps: int, batch: int, device: torch.device) -> dict[str, Any]:
+    """Model-only policy samples/s with PolicyTrainer's channels_last and bf16 settings, each beside fp32.
+
+    bf16 is measured only where it is native (`native_bf16`): emulated, it is slower than fp32 and says nothing.
+    """
+    from crilx.models.policy import CNNPolicy
+    from crilx.train.augment import AugmentConfig
+    from crilx.train.policy_trainer import PolicyTrainer, native_bf16
+
+    native = native_bf16(device)
+    rows: dict[str, dict[str, Any]] = {}
+    for name, channels_last, bf16 in (("fp32", False, False), ("channels_last", True, False),
+                                      ("bf16", False, True), ("bf16_channels_last", True, True)):
+        if bf16 and not native:
+            rows[name] = {"skipped": "no native bf16 here (CPU flags lack amx_bf16 and avx512_bf16, or the GPU "
+                                     "lacks bf16): autocast would emulate it"}
+            continue
+        torch.manual_seed(0)
+        trainer = PolicyTrainer(CNNPolicy(), 1e-3, AugmentConfig(), device, seed=0,
+                                channels_last=channels_last, bf16=bf16)
+        rows[name] = {"model_samples_s": _policy_model_rate(trainer, steps, batch, device)}
+    for row in rows.values():
+        if "model_samples_s" in row:
+            row["vs_fp32"] = row["model_samples_s"] / rows["fp32"]["model_samples_s"]
+    return {"batch": batch, "steps": steps, "native_bf16": native, "rows": rows}
 
 
 def bench_predictor(steps: int, batch: int, device: torch.device, width: int) -> dict[str, Any]:
@@ -142,8 +224,23 @@ def bench_wgangp(steps: int, batch: int, device: torch.device, width: int) -> di
         _sync(device)
 
     model = _rate(steps * batch, model_only)
+    critic = _flops(lambda: gan._critic_step(real, task))  # generator's fake, both critic passes, penalty's backward
+    generator = _flops(lambda: gan._generator_step(task))
     return {"pipeline_samples_s": pipeline, "model_samples_s": model, "ratio": pipeline / model, "batch": batch,
-            "width": width}
+            "width": width, "critic_step_flops_per_sample": critic / batch,
+            # the samples/s above pay for a generator step every n_critic critic steps: so do these FLOPs
+            "flops_per_sample": (critic + generator / gan.n_critic) / batch}
+
+
+def flops_figures(results: dict[str, Any], limit: dict[str, Any]) -> dict[str, Any]:
+    """Achieved FLOP/s (samples/s x FLOPs/sample) of the policy and critic training, as shares of the conv limit."""
+    out: dict[str, Any] = {"limit": limit}
+    for key in ("policy", "wgangp_critic"):
+        r = results[key]
+        model, pipeline = r["model_samples_s"] * r["flops_per_sample"], r["pipeline_samples_s"] * r["flops_per_sample"]
+        out[key] = {"flops_per_sample": r["flops_per_sample"], "model_flop_s": model, "pipeline_flop_s": pipeline,
+                    "model_ratio": model / limit["flop_s"], "pipeline_ratio": pipeline / limit["flop_s"]}
+    return out
 
 
 def bench_cril_generation(n: int, cap: int, device: torch.device, width: int) -> dict[str, Any]:
@@ -247,7 +344,9 @@ def main(argv: list[str] | None = None) -> int:
     }
     steps = [
         ("collection", lambda: bench_collection(k(400))),
+        ("conv_limit", lambda: conv_limit(k(200 if big else 10), device)),
         ("policy", lambda: bench_policy(k(60 if big else 15), 1024 if big else 64, device)),
+        ("policy_precision", lambda: bench_policy_precision(k(60 if big else 15), 1024 if big else 64, device)),
         ("predictor", lambda: bench_predictor(k(60 if big else 10), 256 if big else 64, device, 64)),
         ("wgangp_critic", lambda: bench_wgangp(k(60 if big else 10), 64 if big else 32, device, 64)),
         ("cril_generation", lambda: bench_cril_generation(k(200 if big else 20), 40, device, 64)),
@@ -257,6 +356,7 @@ def main(argv: list[str] | None = None) -> int:
     for name, fn in steps:
         print(f"measuring {name} ...", flush=True)
         results[name] = fn()
+    results["flops"] = flops_figures(results, results.pop("conv_limit"))
     sweep = Path(args.sweep)
     results["quick_runs"] = sweep_figures(sweep) if sweep.is_dir() else []
     results["peak_rss_bytes"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
@@ -282,6 +382,25 @@ def format_table(r: dict[str, Any]) -> str:
         v = r[key]
         lines.append(f"{label + ' (b' + str(v['batch']) + ')':<34}{v['pipeline_samples_s']:>14.1f}"
                      f"{v['model_samples_s']:>14.1f}{v['ratio']:>8.2f}  >= 0.9")
+    fl = r["flops"]
+    lim = fl["limit"]["flop_s"]
+    lines.append(f"{'conv limit GFLOP/s (fwd+bwd, fp32)':<34}{lim / 1e9:>14.1f}{'':>14}{'':>8}  "
+                 f"{fl['limit']['shape']}")
+    for key, label in (("policy", "policy"), ("wgangp_critic", "WGAN-GP critic")):
+        f = fl[key]
+        for kind in ("model", "pipeline"):
+            lines.append(f"{label + ' ' + kind + ' GFLOP/s':<34}{f[kind + '_flop_s'] / 1e9:>14.1f}{lim / 1e9:>14.1f}"
+                         f"{f[kind + '_ratio']:>8.2f}  ({f['flops_per_sample'] / 1e6:.0f} MFLOP/sample)")
+    pp = r["policy_precision"]
+    fp32 = pp["rows"]["fp32"]["model_samples_s"]
+    names = {"fp32": "fp32", "channels_last": "channels-last", "bf16": "bf16", "bf16_channels_last": "bf16+ch-last"}
+    for name, row in pp["rows"].items():
+        label = f"policy samples/s {names[name]}"
+        if "skipped" in row:
+            lines.append(f"{label:<34}{'skipped':>14}{'':>14}{'':>8}  {row['skipped']}")
+        else:
+            lines.append(f"{label:<34}{row['model_samples_s']:>14.1f}{fp32:>14.1f}{row['vs_fp32']:>8.2f}"
+                         f"  model only vs fp32 (b{pp['batch']}, native bf16: {pp['native_bf16']})")
     lines.append(f"{'CRIL replay frames/s':<34}{r['cril_generation']['frames_s']:>14.1f}")
     lines.append(f"{'closed-loop episodes/s (reach)':<34}{r['rollouts']['episodes_s']:>14.3f}"
                  f"   ({r['rollouts']['moves_s']:.1f} moves/s; rendering limits it)")

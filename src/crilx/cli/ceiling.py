@@ -3,7 +3,9 @@
 For every task of the configured sequence (preset, limit and all) and every demonstration count, a policy is
 trained on that task alone (the `joint` method with one task, so the same budget rule, data and evaluation as a
 continual run) and rolled out in the simulator. Runs go to `${out_root}/ceiling/<task>/demos=<N>/seed=<S>`; a
-rerun skips the finished ones. The table (markdown and JSON) goes to --table.
+rerun skips the finished ones. With --table, each finished run's results.json is copied to
+`<table>/runs/<task>/demos=<N>/seed=<S>/` and the table (ceiling.md, ceiling.json) is rebuilt from everything
+recorded there, so calls with other counts or tasks add to one table, and the record alone reproduces it.
 """
 
 from __future__ import annotations
@@ -28,9 +30,10 @@ log = logging.getLogger("crilx")
 def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     p = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0])
     p.add_argument("--demos", default="20", help="comma-separated demonstration counts (default: %(default)s)")
-    p.add_argument("--table", type=Path, default=None, help="write ceiling.md and ceiling.json here")
+    p.add_argument("--table", type=Path, default=None,
+                   help="record the runs under TABLE/runs and write TABLE/ceiling.md and ceiling.json from the record")
     p.add_argument("overrides", nargs="*", help="crilx config overrides, e.g. preset=quick task_sequence.limit=null")
-    return p.parse_args(argv)
+    return p.parse_intermixed_args(argv)
 
 
 def _counts(text: str) -> list[int]:
@@ -85,6 +88,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"{PROG}: error: {line}", file=sys.stderr)
             return 2
     cells = [ceiling.cell_of(json.loads((d / "results.json").read_text())) for d, _ in runs]
+    if args.table is not None:
+        for (run_dir, _), cell in zip(runs, cells):
+            dst = args.table / "runs" / cell.task / f"demos={cell.demos}" / f"seed={cell.seed}" / "results.json"
+            atomic_write_text(dst, (run_dir / "results.json").read_text())
+        cells = ceiling.collect(args.table / "runs")
+        order = [*order, *(c.task for c in cells)]
     text = ceiling.table(cells, list(dict.fromkeys(order)))
     print(text)
     if args.table is not None:

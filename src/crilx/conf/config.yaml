@@ -39,6 +39,8 @@ train:
   batch_size: 64
   lr: 1.0e-3
   curve_every: 100      # held-out accuracy on all learned tasks every K steps (forgetting curve)
+  channels_last: false  # NHWC policy and batches (faster convolutions on CPU and GPU)
+  bf16: false           # policy forward under bf16 autocast; only where bf16 is native (AMX, AVX-512 BF16, a GPU)
 
 # Generative-replay budgets; the preset sets them, components read them. One rule for every generator, frame or
 # video: a step is one critic (or, for a VAE, one optimiser) update on `generator_batch` real frames, at base width
@@ -58,7 +60,7 @@ eval:
                         # both 0 turn closed-loop evaluation off
   workers: 2
   seed: 1000            # evaluation resets are drawn apart from the demonstrations'
-  stop_threshold: 0.5   # in closed loop the policy stops only when p(stop) >= this, else makes its likeliest move;
+  stop_threshold: 0.9   # in closed loop the policy stops only when p(stop) >= this, else makes its likeliest move;
                         # null: plain argmax. Success is Meta-World's flag either way (crilx.eval.success)
   gifs: true
 

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import partial
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -47,14 +49,38 @@ class BalancedSampler:
         return self.order[self.starts[t] + offset]
 
 
+def native_bf16(device: torch.device | str = "cpu") -> bool:
+    """Whether bf16 runs natively here (CPU: AMX or AVX-512 BF16; CUDA: the card says): elsewhere autocast
+    emulates it, slower than fp32, so `bf16=True` only pays where this is true."""
+    device = torch.device(device)
+    if device.type == "cuda":
+        return torch.cuda.is_available() and torch.cuda.is_bf16_supported()
+    try:
+        cpuinfo = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return False
+    flags = next((line.split(":", 1)[1].split() for line in cpuinfo.splitlines() if line.startswith("flags")), [])
+    return bool({"amx_bf16", "avx512_bf16"} & set(flags))
+
+
 class PolicyTrainer(Checkpointed):
-    """Owns the policy's optimiser and random stream, so that a resumed run continues exactly."""
+    """Owns the policy's optimiser and random stream, so that a resumed run continues exactly.
+
+    `channels_last` keeps the policy and each batch in NHWC (what oneDNN and cuDNN convs prefer);
+    `bf16` runs forward and loss under bf16 autocast (backward outside it, weights and Adam in fp32).
+    Both off is the trainer as it always was, bit for bit.
+    """
 
     def __init__(
-        self, policy: torch.nn.Module, lr: float, augment_cfg: AugmentConfig, device: torch.device, seed: int
+        self, policy: torch.nn.Module, lr: float, augment_cfg: AugmentConfig, device: torch.device, seed: int,
+        channels_last: bool = False, bf16: bool = False,
     ) -> None:
         self.policy = policy.to(device)
+        if channels_last:
+            self.policy.to(memory_format=torch.channels_last)  # in place: the optimiser below sees the same tensors
         self.device = device
+        self.channels_last = channels_last
+        self.bf16 = bf16
         self.optimizer = torch.optim.Adam(policy.parameters(), lr=lr)
         self.augment_cfg = augment_cfg
         self.generator = torch.Generator(device=device).manual_seed(seed)
@@ -97,10 +123,19 @@ class PolicyTrainer(Checkpointed):
         """One cross-entropy update on an augmented, task-balanced batch; None when the guard rolled back."""
         idx = sampler.sample(batch_size)
         x = augment(uint8_to_float(frames[idx]), self.augment_cfg, self.generator)
-        loss = F.cross_entropy(self.policy(x), actions[idx])
+        loss = self._loss(x, actions[idx])
         if not self.loop.update(loss, self.optimizer):
             return None
         return {"loss": loss.detach()}
+
+    def _loss(self, x: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+        """Cross-entropy of the policy on x in the trainer's memory format and precision (the bench times this too)."""
+        if self.channels_last:
+            x = x.contiguous(memory_format=torch.channels_last)
+        autocast = (torch.autocast(device_type=torch.device(self.device).type, dtype=torch.bfloat16) if self.bf16
+                    else contextlib.nullcontext())
+        with autocast:
+            return F.cross_entropy(self.policy(x), actions)
 
     def _parts(self) -> dict[str, Any]:
         return {"policy": self.policy, "optimizer": self.optimizer, "generator": self.generator}

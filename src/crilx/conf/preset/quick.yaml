@@ -1,6 +1,8 @@
 # @package _global_
-# The default: 3 tasks, 20 training demonstrations each, budgets sized so that the six-method, three-seed sweep
-# fits a 2-core CPU (two runs at a time, one torch thread each). Far below the paper's budgets: see preset=paper.
+# The default: 3 tasks, 20 training demonstrations each, budgets sized so that the seven-method, five-seed sweep
+# fits a 2-core CPU in under 3 hours (two runs at a time, one torch thread each). Far below the paper's budgets:
+# see preset=paper. The policy's 30 epochs (about 900-1100 updates a task) come from the measured curve of
+# single-task success against epochs in experiments/ceiling/.
 preset:
   name: quick
 task_sequence:
@@ -9,10 +11,10 @@ data:
   train_episodes: 20
   heldout_episodes: 5
 train:
-  steps: 400
-  epochs: null
+  epochs: 30
+  steps: null
   batch_size: 32
-  curve_every: 50
+  curve_every: 100
 budget:
   generator_steps: 200
   generator_batch: 32
