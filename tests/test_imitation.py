@@ -3,6 +3,7 @@ encoders and the single-task ceiling table."""
 
 from __future__ import annotations
 
+import json
 import math
 
 import pytest
@@ -14,6 +15,7 @@ from crilx.continual import Budget, Stage
 from crilx.eval.success import closed_loop_action
 from crilx.models.policy import POLICIES
 from crilx.report import ceiling
+from crilx.report.collect import load_run
 from crilx.sim.actions import STOP
 from crilx.validate import validate
 
@@ -84,25 +86,37 @@ def test_every_policy_encoder_learns_where_a_dot_is(name):
     assert (policy(x).argmax(1) == y).float().mean() > 0.9
 
 
-def _results(task, demos, ends, seed=0):
-    return {"tasks": [task], "seed": seed, "status": "complete", "config": {"data": {"train_episodes": demos}},
-            "accuracy": [[0.9]], "expert_success": [1.0],
+def _results(task, demos, ends, seed=0, tasks=None):
+    return {"method": "joint", "tasks": tasks or [task], "seed": seed, "status": "complete", "offline": True,
+            "config": {"data": {"train_episodes": demos}}, "accuracy": [[0.9]], "expert_success": [1.0],
             "rollouts": [{"stage": 0, "episodes": {"0": {"end": ends, "length": [40] * len(ends)}}}],
             "demonstrations": {"0": {"length_mean": 45.0, "length_min": 30, "length_max": 60, "episodes": demos}},
             "spent": {"stages": [{"policy_epochs": 50.0, "policy_seconds": 12.0}]}}
 
 
-def test_ceiling_table_reads_success_intervals_and_end_reasons():
-    cells = [ceiling.cell_of(_results("reach-v3", 20, ["success"] * 27 + ["stop", "cap", "cap"])),
-             ceiling.cell_of(_results("reach-v3", 100, ["success"] * 30)),
-             ceiling.cell_of(_results("drawer-open-v3", 20, ["success"] * 15 + ["stop"] * 15))]
-    text = ceiling.table(cells, ["reach-v3", "drawer-open-v3"])
+def _write(root, name, results):
+    path = root / name / "results.json"
+    path.parent.mkdir(parents=True)
+    path.write_text(json.dumps(results))
+    return path
+
+
+def test_ceiling_table_reads_success_intervals_and_end_reasons(tmp_path):
+    _write(tmp_path, "r20", _results("reach-v3", 20, ["success"] * 27 + ["stop", "cap", "cap"]))
+    _write(tmp_path, "r100", _results("reach-v3", 100, ["success"] * 30))
+    _write(tmp_path, "d20", _results("drawer-open-v3", 20, ["success"] * 15 + ["stop"] * 15))
+    _write(tmp_path, "not_a_ceiling_run", _results("reach-v3", 20, [], tasks=["a", "b"]))
+    (tmp_path / "broken").mkdir()
+    (tmp_path / "broken" / "results.json").write_text("{")
+    cells = ceiling.collect(tmp_path)
+    text = ceiling.table(iter(cells), ["reach-v3", "drawer-open-v3"])  # any iterable will do
     reach, drawer = text.splitlines()[2], text.splitlines()[3]
     assert "0.90 [0.74, 0.97]" in reach and "27/1/2" in reach and "1.00 [0.89, 1.00]" in reach
-    assert "45.0 [30, 60]" in reach
+    assert "45.0 [30, 60]" in reach and "(paper: 23 to 124)" in text
     assert "0.50 [0.33, 0.67]" in drawer and "15/15/0" in drawer
+    assert len(cells) == 3
     with pytest.raises(ValueError, match="one task"):
-        ceiling.cell_of({**_results("reach-v3", 20, []), "tasks": ["a", "b"]})
+        ceiling.cell_of(load_run(tmp_path / "not_a_ceiling_run" / "results.json"))
 
 
 def test_ceiling_cli_trains_each_task_alone_records_and_resumes(tmp_path, capsys):
@@ -117,9 +131,10 @@ def test_ceiling_cli_trains_each_task_alone_records_and_resumes(tmp_path, capsys
     assert [p.parts[-4] for p in runs] == ["synth-green", "synth-red"]
     table = (tmp_path / "table" / "ceiling.md").read_text()
     assert "synth-red" in table and "synth-green" in table and "3 demos: accuracy" in table
-    first = runs[0].stat().st_mtime_ns
-    assert main(args) == 0  # a rerun finds both runs finished
-    assert runs[0].stat().st_mtime_ns == first or runs[0].read_bytes() == runs[0].read_bytes()
+    trained = sorted((tmp_path / "out" / "ceiling").glob("*/demos=3/seed=0/results.json"))
+    before = [(p.stat().st_mtime_ns, p.read_bytes()) for p in [*trained, *runs]]
+    assert main(args) == 0  # a rerun finds both runs finished: nothing is trained or recorded again
+    assert [(p.stat().st_mtime_ns, p.read_bytes()) for p in [*trained, *runs]] == before
     assert main(["--demos", "0", *TINY]) == 2
     assert "--demos 0 is invalid" in capsys.readouterr().err
 
@@ -132,3 +147,15 @@ def test_bf16_is_refused_where_the_machine_has_no_native_bf16(tmp_path, monkeypa
         validate(tiny_config(tmp_path, "finetune", "train.bf16=true"))
     monkeypatch.setattr(trainer, "native_bf16", lambda device="cpu": True)
     validate(tiny_config(tmp_path, "finetune", "train.bf16=true", "train.channels_last=true"))
+
+
+def test_random_shift_moves_the_picture_and_keeps_its_shape():
+    from crilx.train.augment import random_shift
+
+    x = torch.full((64, 3, 16, 16), -1.0)
+    x[:, :, 8, 8] = 1.0  # one bright pixel in the middle
+    y = random_shift(x, 2, torch.Generator().manual_seed(0))
+    assert y.shape == x.shape and y.min() >= -1 and y.max() <= 1
+    where = [tuple((img[0] == 1).nonzero()[0].tolist()) for img in y]
+    assert all(abs(r - 8) <= 2 and abs(c - 8) <= 2 for r, c in where)
+    assert len(set(where)) > 10  # each image gets its own shift

@@ -133,14 +133,9 @@ class CNNPolicySchema:
 
 
 @dataclass
-class KeypointPolicySchema:
-    name: str = MISSING
-    channels: list[int] = MISSING
-    kernels: list[int] = MISSING
+class KeypointPolicySchema(CNNPolicySchema):  # the CNN's fields, and its encoder's own
     strides: list[int] = MISSING
     keypoints: int = MISSING
-    hidden: list[int] = MISSING
-    augment: AugmentSchema = field(default_factory=AugmentSchema)
 
 
 @dataclass

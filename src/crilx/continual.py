@@ -164,7 +164,7 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
         mixed = Trajectories.concat([real, replay])
 
         state.task_boundaries.append(state.global_step)
-        steps = parts.budget.stage_steps(stage, {j: real.of_task(j).num_frames for j in stage.tasks})
+        steps = parts.budget.stage_steps(stage, {j: int(real.lengths[real.task == j].sum()) for j in stage.tasks})
         curve_point = _curve_recorder(parts, state, stage, steps, stage_t)
         with clock("policy_train"):
             fit = parts.trainer.fit(

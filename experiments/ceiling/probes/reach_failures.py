@@ -1,25 +1,26 @@
-import sys, torch, numpy as np, imageio.v2 as imageio
-from crilx.sim.env import DiscreteEnv, EnvSettings
+"""Where a reach policy ends, against the goal: the probe behind "what still limits reach" in the README.
+
+usage: python reach_failures.py RUN_DIR/checkpoints/stage1.pt   (12 of the run's evaluation resets, stop rule 0.9)
+"""
+
+import sys
+from collections import Counter
+
+import numpy as np
+import torch
+
+from crilx.eval.success import eval_seeds, policy_actor
 from crilx.models.policy import POLICIES
-from crilx.frames import uint8_to_float
 from crilx.sim.actions import NAMES
-from crilx.eval.success import eval_seeds
-ck = sys.argv[1]
-st = torch.load(ck, weights_only=False)
-pol = POLICIES.build("cnn"); pol.load_state_dict(st["parts"]["trainer"]["policy"]); pol.eval()
-env = DiscreteEnv("reach-v3", EnvSettings(frame_size=64, camera="topview"))
-imgs=[]
-for s in eval_seeds(1000, "reach-v3", 30)[:12]:
-    f = env.reset(s); g = env.unwrapped._target_pos.copy(); acts=[]
-    for t in range(80):
-        with torch.no_grad(): lg = pol(uint8_to_float(torch.from_numpy(f)[None]))[0]
-        from crilx.eval.success import closed_loop_action; a = closed_loop_action(lg, 0.9)
-        acts.append(a)
-        if a==0: break
-        f, ok = env.step(a)
-        if ok: break
-    err = env.tcp - g
-    from collections import Counter
-    print(ok, len(acts), "goal", np.round(g,3), "err", np.round(err,3), Counter(NAMES[a] for a in acts))
-    if not ok: imgs.append(f)
-imageio.imwrite("reach_fail.png", np.concatenate(imgs[:6],1).repeat(4,0).repeat(4,1))
+from crilx.sim.env import DiscreteEnv
+from crilx.sim.rollout import rollout
+
+policy = POLICIES.build("cnn")
+policy.load_state_dict(torch.load(sys.argv[1], weights_only=False)["parts"]["trainer"]["policy"])
+act = policy_actor(policy, torch.device("cpu"), stop_threshold=0.9)
+env = DiscreteEnv("reach-v3")
+for seed in eval_seeds(1000, "reach-v3", 30)[:12]:
+    episode = rollout(env, act, seed, 80)
+    goal = np.asarray(env.unwrapped._target_pos)
+    print(episode.end, episode.length, "goal", np.round(goal, 3), "tcp - goal", np.round(env.tcp - goal, 3),
+          dict(Counter(NAMES[a] for a in episode.actions)))

@@ -11,16 +11,18 @@ recorded there, so calls with other counts or tasks add to one table, and the re
 from __future__ import annotations
 
 import argparse
-import json
 import logging
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from omegaconf import DictConfig
+
 from crilx.cli.errors import path_error
 from crilx.config import ConfigError, compose_config, tasks_of
-from crilx.io import atomic_write_json, atomic_write_text
+from crilx.io import atomic_write_bytes, atomic_write_json, atomic_write_text
 from crilx.report import ceiling
+from crilx.report.collect import load_run
 from crilx.validate import validate
 
 PROG = "crilx-ceiling"
@@ -46,18 +48,25 @@ def _counts(text: str) -> list[int]:
     return counts
 
 
-def plan(overrides: Sequence[str], counts: Sequence[int]) -> list[tuple[Path, list[str]]]:
-    """(run directory, overrides) of every single-task run, validated before any of them starts."""
+def plan(overrides: Sequence[str], counts: Sequence[int]) -> list[tuple[Path, DictConfig]]:
+    """(run directory, config) of every single-task run, each validated before any of them starts."""
     base = compose_config([*overrides, "+method=joint"])
     runs = []
     for task in tasks_of(base):
         for n in counts:
-            ov = [*overrides, "+method=joint", f"task_sequence.tasks=[{task}]", "task_sequence.limit=null",
-                  f"data.train_episodes={n}", "sweep=ceiling"]
-            cfg = compose_config(ov)
+            cfg = compose_config([*overrides, "+method=joint", f"task_sequence.tasks=[{task}]",
+                                  "task_sequence.limit=null", f"data.train_episodes={n}", "sweep=ceiling"])
             validate(cfg)
-            runs.append((Path(cfg.out_root) / "ceiling" / task / f"demos={n}" / f"seed={cfg.seed}", ov))
+            runs.append((Path(cfg.out_root) / "ceiling" / task / f"demos={n}" / f"seed={cfg.seed}", cfg))
     return runs
+
+
+def _record(results: Path, table: Path, cell: ceiling.CeilingCell) -> None:
+    """Copy a run's results.json into the table's record, leaving an identical copy alone."""
+    dst = table / "runs" / cell.task / f"demos={cell.demos}" / f"seed={cell.seed}" / "results.json"
+    data = results.read_bytes()
+    if not dst.exists() or dst.read_bytes() != data:
+        atomic_write_bytes(dst, data)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -73,11 +82,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     from crilx.run import train
 
-    order = []
-    for i, (run_dir, ov) in enumerate(runs):
-        cfg = compose_config(ov)
-        order.append(cfg.task_sequence.tasks[0])
-        log.info("ceiling %d/%d: %s, %d demonstrations -> %s", i + 1, len(runs), order[-1],
+    for i, (run_dir, cfg) in enumerate(runs):
+        log.info("ceiling %d/%d: %s, %d demonstrations -> %s", i + 1, len(runs), cfg.task_sequence.tasks[0],
                  cfg.data.train_episodes, run_dir)
         try:
             train(cfg, run_dir)
@@ -87,14 +93,13 @@ def main(argv: Sequence[str] | None = None) -> int:
                 raise
             print(f"{PROG}: error: {line}", file=sys.stderr)
             return 2
-    cells = [ceiling.cell_of(json.loads((d / "results.json").read_text())) for d, _ in runs]
+    order = list(dict.fromkeys(cfg.task_sequence.tasks[0] for _, cfg in runs))
+    cells = [ceiling.cell_of(load_run(run_dir / "results.json")) for run_dir, _ in runs]
     if args.table is not None:
         for (run_dir, _), cell in zip(runs, cells):
-            dst = args.table / "runs" / cell.task / f"demos={cell.demos}" / f"seed={cell.seed}" / "results.json"
-            atomic_write_text(dst, (run_dir / "results.json").read_text())
+            _record(run_dir / "results.json", args.table, cell)
         cells = ceiling.collect(args.table / "runs")
-        order = [*order, *(c.task for c in cells)]
-    text = ceiling.table(cells, list(dict.fromkeys(order)))
+    text = ceiling.table(cells, [*order, *(c.task for c in cells)])
     print(text)
     if args.table is not None:
         atomic_write_text(args.table / "ceiling.md", text)

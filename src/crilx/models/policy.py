@@ -23,6 +23,8 @@ class CNNPolicy(nn.Module):
     then fully connected layers `hidden` and the action head.
     """
 
+    extra_channels = 0  # input channels beside RGB (CoordConv adds two)
+
     def __init__(
         self,
         channels: Sequence[int] = (16, 32, 64, 128),
@@ -49,15 +51,8 @@ class CNNPolicy(nn.Module):
         fc.append(nn.Linear(d_in, num_actions))
         self.head = nn.Sequential(nn.Flatten(), *fc)
 
-    extra_channels = 0
-
     def forward(self, frames: torch.Tensor) -> torch.Tensor:
         return self.head(self.features(frames))
-
-    @torch.inference_mode()
-    def act(self, frames: torch.Tensor) -> torch.Tensor:
-        """(B, 3, 64, 64) -> (B,) greedy actions."""
-        return self.forward(frames).argmax(dim=1)
 
 
 def _coords(frames: torch.Tensor) -> torch.Tensor:
@@ -123,7 +118,3 @@ class KeypointPolicy(nn.Module):
         grid = _coords(maps[:, :1]).flatten(2)[0]  # (2, H*W)
         points = torch.einsum("bkn,cn->bkc", attention, grid).flatten(1)  # (B, 2K)
         return self.head(points)
-
-    @torch.inference_mode()
-    def act(self, frames: torch.Tensor) -> torch.Tensor:
-        return self.forward(frames).argmax(dim=1)

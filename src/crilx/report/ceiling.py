@@ -6,12 +6,12 @@ per number of demonstrations, with the episode end reasons that say how the miss
 
 from __future__ import annotations
 
-import json
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from crilx.report.collect import ResultsError, Run, find_results, load_run
 from crilx.report.intervals import wilson
 
 # the paper's demonstration lengths (frames), over its ten tasks
@@ -42,30 +42,31 @@ class CeilingCell:
         return self.successes / len(self.ends) if self.ends else float("nan")
 
 
-def cell_of(results: dict[str, Any]) -> CeilingCell:
-    """A single-task run's results.json (one task, offline or not) read as a ceiling cell."""
-    if len(results["tasks"]) != 1:
-        raise ValueError(f"a ceiling run has one task; this one has {len(results['tasks'])}")
-    final = results["rollouts"][-1]["episodes"]["0"] if results.get("rollouts") else {"end": [], "length": []}
-    demo = results.get("demonstrations", {}).get("0", {})
-    spent = results["spent"]
+def cell_of(run: Run) -> CeilingCell:
+    """A single-task run (one task, offline or not) read as a ceiling cell."""
+    if len(run.tasks) != 1:
+        raise ValueError(f"a ceiling run has one task; this one has {len(run.tasks)}")
+    ends, lengths = (run.final_episodes or {}).get(0, ((), ()))
+    demo = (run.demonstrations or {}).get(0, {})
+    stages = (run.spent or {}).get("stages", [])
     return CeilingCell(
-        task=results["tasks"][0], demos=int(results["config"]["data"]["train_episodes"]), seed=int(results["seed"]),
-        accuracy=float(results["accuracy"][-1][0]), ends=tuple(final["end"]), lengths=tuple(final["length"]),
-        expert=(results.get("expert_success") or [None])[0],
+        task=run.tasks[0], demos=int(run.train_episodes or 0), seed=run.seed, accuracy=float(run.accuracy[-1][0]),
+        ends=ends, lengths=lengths, expert=run.expert_success[0] if run.expert_success else None,
         demo_lengths={k: demo[k] for k in ("length_mean", "length_min", "length_max") if k in demo},
-        epochs=float(sum(s.get("policy_epochs", 0.0) for s in spent["stages"])),
-        seconds=float(spent["stages"][-1]["policy_seconds"]),
+        epochs=float(sum(st.get("policy_epochs", 0.0) for st in stages)),
+        seconds=float(stages[-1]["policy_seconds"]) if stages else 0.0,
     )
 
 
 def collect(root: Path) -> list[CeilingCell]:
-    cells = []
-    for path in sorted(Path(root).glob("**/results.json")):
-        r = json.loads(path.read_text())
-        if r.get("status") == "complete" and len(r.get("tasks", [])) == 1:
-            cells.append(cell_of(r))
-    return cells
+    """Every complete single-task run under root (anything else there is not a ceiling run and is left out)."""
+    runs = []
+    for path in find_results(root):
+        try:
+            runs.append(load_run(path))
+        except ResultsError:
+            continue
+    return [cell_of(r) for r in runs if r.complete and len(r.tasks) == 1]
 
 
 def _fmt_success(c: CeilingCell) -> str:
@@ -78,13 +79,15 @@ def _ends(c: CeilingCell) -> str:
 
 
 def table(cells: Iterable[CeilingCell], task_order: Sequence[str] | None = None) -> str:
-    """Markdown: a row per task, a column group per number of demonstrations (seed 0 of each)."""
-    cells = [c for c in cells if c.seed == min(x.seed for x in cells)] if cells else []
+    """Markdown: a row per task, a column group per number of demonstrations (the lowest seed recorded)."""
+    cells = list(cells)
+    first_seed = min((c.seed for c in cells), default=0)
+    cells = [c for c in cells if c.seed == first_seed]
     by = {(c.task, c.demos): c for c in cells}
     tasks = list(task_order or dict.fromkeys(c.task for c in cells))
     tasks = [t for t in tasks if any(k[0] == t for k in by)]
     sizes = sorted({c.demos for c in cells})
-    head = ["task", "expert", "demo length mean [min, max]"]
+    head = ["task", "expert", f"demo length mean [min, max] (paper: {PAPER_LENGTHS[0]} to {PAPER_LENGTHS[1]})"]
     for n in sizes:
         head += [f"{n} demos: accuracy", f"{n}: success [95%]", f"{n}: ends s/stop/cap"]
     lines = ["| " + " | ".join(head) + " |", "| " + " | ".join(["---"] + ["---:"] * (len(head) - 1)) + " |"]

@@ -62,6 +62,10 @@ class Run:
     """bytes the method keeps after each task"""
     fidelity: tuple[tuple[int, dict[int, dict[str, float | None]]], ...] = ()
     """per stage (0-based) with replay: per earlier task, the replay-fidelity figures"""
+    demonstrations: dict[int, dict[str, Any]] | None = None
+    """per task index: a few numbers of its training demonstrations (episodes, length mean/min/max, actions)"""
+    train_episodes: int | None = None
+    """training demonstrations per task, from the run's config"""
 
     @property
     def directory(self) -> Path:
@@ -196,6 +200,8 @@ def _run_from_dict(path: Path, d: dict[str, Any]) -> Run:
         eval_seconds=_eval_seconds(d.get("timings")),
         memory_by_stage=tuple(int(s["memory_bytes"]) for s in (d.get("spent") or {}).get("stages", [])
                               if isinstance(s, dict) and "memory_bytes" in s),
+        demonstrations={int(t): dict(v) for t, v in d["demonstrations"].items()} if d.get("demonstrations") else None,
+        train_episodes=((d.get("config") or {}).get("data") or {}).get("train_episodes"),
     )
 
 

@@ -1,8 +1,9 @@
 # @package _global_
-# The default: 3 tasks, 20 training demonstrations each, budgets sized so that the seven-method, five-seed sweep
-# fits a 2-core CPU in under 3 hours (two runs at a time, one torch thread each). Far below the paper's budgets:
-# see preset=paper. The policy's 30 epochs (about 900-1100 updates a task) come from the measured curve of
-# single-task success against epochs in experiments/ceiling/.
+# The default: 3 tasks, 20 training demonstrations each, budgets sized for the seven-method, five-seed sweep on a
+# 2-core CPU (two runs at a time, one torch thread each): about 165-175 min estimated from the previous sweep's
+# measured cost per policy update, not yet run at these settings. Far below the paper's budgets: see preset=paper.
+# The policy's 30 epochs (about 900-1100 updates a task) come from the measured curve of single-task success
+# against epochs in experiments/ceiling/.
 preset:
   name: quick
 task_sequence:
