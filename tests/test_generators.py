@@ -122,3 +122,39 @@ def test_critic_sees_the_task(conditioning):
     assert a.shape == (4,) and not torch.allclose(a, b)
     with pytest.raises(ValueError, match="batch norm"):
         ConditionalCritic(num_tasks=3, base=8, norm="batch")
+
+
+def test_task_bias_draws_each_tasks_mean_scene_from_the_first_step():
+    frames, tasks = _two_colours()
+    gen = _build("wgangp", task_bias=True)
+    gen.fit(frames, tasks, steps=1, batch_size=8)  # one step: the weights know nothing, the bias does
+    for task in (0, 1):
+        got = gen.sample(8, task).reshape(-1, 3).mean(0)
+        want = frames[tasks == task].reshape(-1, 3).mean(0)
+        assert np.abs(got - want).max() < 25, (task, got, want)
+    before = gen.gen.task_bias.detach().clone()
+    gen.fit(frames[tasks == 0], tasks[tasks == 0], steps=1, batch_size=8)  # set once a task, then only trained
+    assert torch.allclose(gen.gen.task_bias[1], before[1])
+    plain = _build("wgangp")
+    assert gen.memory_bytes() - plain.memory_bytes() >= 2 * (2 * 3 * 64 * 64 * 4)  # in the live and averaged copies
+    assert plain.gen.task_bias is None and "bias_set" not in plain.gen.state_dict()
+
+
+def test_task_bias_and_augment_resume_exactly():
+    frames, tasks = _data()
+    kw = {"task_bias": True, "augment": ["color", "translation", "cutout"]}
+    straight = _build("wgangp", **kw)
+    straight.fit(frames, tasks, steps=4, batch_size=8)
+    expected = straight.fit(frames, tasks, steps=4, batch_size=8)
+    first = _build("wgangp", **kw)
+    first.fit(frames, tasks, steps=4, batch_size=8)
+    resumed = _build("wgangp", seed=9, **kw)
+    resumed.load_state_dict(copy.deepcopy(first.state_dict()))
+    got = resumed.fit(frames, tasks, steps=4, batch_size=8)
+    assert got["loss_d"] == expected["loss_d"]
+    assert np.array_equal(resumed.sample(3, 1), straight.sample(3, 1))
+
+
+def test_unknown_gan_augmentation_is_refused_in_one_line():
+    with pytest.raises(ValueError, match="unknown GAN augmentation flip; known: color, translation, cutout"):
+        _build("wgangp", augment=["flip"])

@@ -68,6 +68,7 @@ class BudgetSchema:
     predictor_batch: int = 64
     video_clip: int = 16
     gan_width: int = 64
+    gan_task_bias: bool = False
     predictor_width: int = 64
 
 
@@ -175,6 +176,8 @@ class WGANGPSchema(FitSchema):
     critic_norm: str = MISSING
     conditioning: str = MISSING
     ema_decay: float = MISSING
+    augment: list[str] = field(default_factory=list)
+    task_bias: bool = False
 
 
 @dataclass

@@ -52,6 +52,8 @@ budget:
   predictor_batch: 64
   video_clip: 16        # frames per clip the video critic sees (>= 13)
   gan_width: 64         # base channels of the image generators and critics (the paper's 64)
+  gan_task_bias: false  # GAN generators add a per-task output-bias image set from the task's mean real frame
+                        # (crilx.models.wgangp): the scene from the first step, for budgets of a few hundred steps
   predictor_width: 64
 
 eval:

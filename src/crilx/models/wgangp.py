@@ -21,6 +21,16 @@ n_critic = 5, lr 2e-4):
   run is not dominated by its first weights), which removes the need to hand-pick a
   checkpoint. Batch-norm statistics of the averaged generator are re-estimated at the
   end of every `fit` (the live generator's statistics belong to other weights).
+
+Two options for learning from a few frames in a few hundred steps (both off in the paper's settings):
+
+- `augment`: differentiable augmentation of everything the critic sees (`crilx.models.diffaugment`),
+  so that it cannot memorise the 20 first frames of a task.
+- `task_bias`: a learned output-bias image per task, added before the tanh and set from the mean of a
+  task's real frames the first time the task is fitted. The scene of a task's first frames (table, arm,
+  walls) is the same in every episode; with the bias the generator draws it from its first step and its
+  weights only have to learn what varies (where the object or goal is). It is a generator parameter
+  (3 x 64 x 64 numbers a task, counted in `memory_bytes`), not kept data: it is trained like every other.
 """
 
 from __future__ import annotations
@@ -35,6 +45,7 @@ from torch import nn
 
 from crilx.frames import frames_with_tasks, render_in_batches, uint8_to_float
 from crilx.models.dcgan import DCGANDecoder, DCGANEncoder, dcgan_initialised, make_generator, num_bytes, one_hot, seeded
+from crilx.models.diffaugment import check_policy, diff_augment
 from crilx.models.registry import FRAME_GENERATORS, LogFn
 from crilx.train.fit_loop import FitLoop
 from crilx.train.guard import DivergenceGuard
@@ -44,13 +55,32 @@ from crilx.train.state import Checkpointed
 class ConditionalGenerator(nn.Module):
     """forward: z (B, z_dim), task (B,) int -> (B, 3, 64, 64) in [-1, 1]."""
 
-    def __init__(self, z_dim: int, num_tasks: int, base: int) -> None:
+    def __init__(self, z_dim: int, num_tasks: int, base: int, task_bias: bool = False) -> None:
         super().__init__()
         self.num_tasks = num_tasks
-        self.decoder = DCGANDecoder(z_dim + num_tasks, base, norm="batch")
+        self.decoder = DCGANDecoder(z_dim + num_tasks, base, norm="batch", out_activation=False)
+        # per task: an output bias (pre-tanh) and whether it was set from real frames yet (see the module docstring)
+        self.task_bias = nn.Parameter(torch.zeros(num_tasks, 3, 64, 64)) if task_bias else None
+        if task_bias:
+            self.register_buffer("bias_set", torch.zeros(num_tasks, dtype=torch.bool))
 
     def forward(self, z: torch.Tensor, task: torch.Tensor) -> torch.Tensor:
-        return self.decoder(torch.cat([z, one_hot(task, self.num_tasks)], 1))
+        pre = self.decoder(torch.cat([z, one_hot(task, self.num_tasks)], 1))
+        if self.task_bias is not None:
+            pre = pre + self.task_bias[task]
+        return torch.tanh(pre)
+
+    @torch.no_grad()
+    def set_bias_from(self, images: torch.Tensor, tasks: torch.Tensor) -> list[int]:
+        """Set the bias of every task in `tasks` not set before to atanh of its mean image; the tasks it set."""
+        if self.task_bias is None:
+            return []
+        fresh = [int(t) for t in torch.unique(tasks) if not self.bias_set[int(t)]]
+        for t in fresh:
+            mean = uint8_to_float(images[tasks == t]).mean(0)
+            self.task_bias[t] = torch.atanh(mean.clamp(-0.95, 0.95))
+            self.bias_set[t] = True
+        return fresh
 
 
 class ConditionalCritic(nn.Module):
@@ -90,6 +120,7 @@ class WGANGP(Checkpointed):
         lambda_gp: float = 10.0, n_critic: int = 5,  # loss
         lr: float = 2e-4, betas: Sequence[float] = (0.0, 0.9),  # optimiser
         critic_norm: str = "layer", conditioning: str = "projection",  # critic
+        augment: Sequence[str] = (), task_bias: bool = False,  # few-frame options (module docstring)
         ema_decay: float = 0.999, bn_recalibration_batches: int = 8, sample_batch: int = 256,  # averaged copy, sampling
         snapshot_every: int = 100, log_every: int = 50,  # the fit loop's: guard snapshots, log records
     ) -> None:
@@ -101,9 +132,10 @@ class WGANGP(Checkpointed):
         self.ema_decay = ema_decay
         self.bn_recalibration_batches = bn_recalibration_batches
         self.sample_batch = sample_batch
-        self.gen = seeded(seed, lambda: dcgan_initialised(ConditionalGenerator(z_dim, num_tasks, base_channels))).to(
-            self.device
-        )
+        self.augment = check_policy(augment)
+        self.gen = seeded(
+            seed, lambda: dcgan_initialised(ConditionalGenerator(z_dim, num_tasks, base_channels, task_bias))
+        ).to(self.device)
         self.critic = seeded(
             seed + 1, lambda: dcgan_initialised(ConditionalCritic(num_tasks, base_channels, critic_norm, conditioning))
         ).to(self.device)
@@ -126,6 +158,9 @@ class WGANGP(Checkpointed):
             progress: bool = False, log: LogFn | None = None) -> dict:
         """`steps` critic updates on frames (N, 64, 64, 3) uint8 with task_ids (N,); see the module docstring."""
         data, tasks = frames_with_tasks(frames, task_ids, self.device)
+        for t in self.gen.set_bias_from(data, tasks):
+            self.gen_ema.task_bias.data[t] = self.gen.task_bias.data[t]
+            self.gen_ema.bias_set[t] = True
         self.gen.train()
         self.critic.train()
         finish = partial(self._recalibrate_ema, tasks, batch_size)
@@ -151,6 +186,7 @@ class WGANGP(Checkpointed):
         b = len(real)
         with torch.no_grad():
             fake = self.gen(self._noise(b, self.rng), task)
+        real, fake = self._seen(real), self._seen(fake)
         eps = torch.rand(b, 1, 1, 1, generator=self.rng, device=self.device)
         mixed = (eps * real + (1 - eps) * fake).requires_grad_(True)
         s_real, s_fake = self.critic(torch.cat([real, fake]), task.repeat(2)).split(b)
@@ -165,7 +201,7 @@ class WGANGP(Checkpointed):
 
     def _generator_step(self, task: torch.Tensor) -> dict[str, torch.Tensor] | None:
         self.critic.requires_grad_(False)
-        loss = -self.critic(self.gen(self._noise(len(task), self.rng), task), task).mean()
+        loss = -self.critic(self._seen(self.gen(self._noise(len(task), self.rng), task)), task).mean()
         self.critic.requires_grad_(True)
         if not self.loop.update(loss, self.opt_g):
             return None
@@ -194,6 +230,10 @@ class WGANGP(Checkpointed):
         for m in bns:
             m.momentum = 0.1
         self.gen_ema.eval()
+
+    def _seen(self, images: torch.Tensor) -> torch.Tensor:
+        """What the critic is shown of `images`: themselves, or their differentiable augmentation."""
+        return diff_augment(images, self.augment, self.rng) if self.augment else images
 
     def _draw(self, n: int, batch_size: int) -> torch.Tensor:
         """(batch_size,) indices into n training frames, from the training stream."""

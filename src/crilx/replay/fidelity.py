@@ -10,8 +10,12 @@ histogram and demonstration lengths). Four figures, each cheap:
   published FIDs). Unbiased MMD^2 with the cubic polynomial kernel, so 0 means the same distribution.
 - `identifiability`: share of replayed frames that a nearest-class-mean classifier, fitted on held-out real
   frames of every learned task and of the task about to be learned, in that feature space, assigns to the
-  task they were generated for, and that lie within that task's reach (no farther from its mean than its
-  farthest real frame: noise is nobody's). None with a single class.
+  task they were generated for, and that lie within that task's reach (no farther from its mean than
+  `REACH` times its farthest real frame: noise is nobody's). Features are standardised by their spread
+  within a task (around its own mean), floored at the median feature's: the spread over all tasks is
+  mostly the difference between tasks, which inflated every reach until noise fell inside one, and a
+  task's first frames share one scene, so without the floor the features that barely vary over a few
+  real frames put every generated frame thousands of reaches away. None with a single class.
 - `action_tv`: total-variation distance between the replayed and the real action histogram of the task;
   `stop_rate`: share of replayed episodes that end with the stop action (every real demonstration does);
   `length_mean` beside `real_length_mean`.
@@ -31,6 +35,10 @@ from crilx.sim.actions import NUM_ACTIONS, STOP
 from crilx.trajectories import Trajectories
 
 FEATURE_SEED = 20181  # fixed: every run, method and stage measures in the same feature space
+# a task's reach, in multiples of its farthest real frame from its mean. On the quick preset's first frames,
+# uniform noise lies 19-77 of them away and the paper's WGAN-GP after 200 critic steps 15-83; with a task
+# bias, button and drawer samples lie 1.4-1.9 away and reach samples (scene right, goal dot faint) 5-7
+REACH = 3.0
 
 
 @dataclass(frozen=True)
@@ -96,11 +104,12 @@ def identifiability(replayed: np.ndarray, task: int, real_by_task: Mapping[int, 
     if not len(replayed) or task not in real_by_task or len(real_by_task) < 2:
         return None  # with one class every frame is "identified": no figure
     pool = np.concatenate(list(real_by_task.values()))
-    mu, sd = pool.mean(0), pool.std(0) + 1e-6
+    spread = np.concatenate([r - r.mean(0) for r in real_by_task.values()]).std(0)  # within tasks
+    mu, sd = pool.mean(0), np.sqrt(spread**2 + np.median(spread) ** 2) + 1e-9
     names = sorted(real_by_task)
     means = np.stack([((real_by_task[t] - mu) / sd).mean(0) for t in names])
-    # a class's reach: the farthest of its own real frames from its mean; beyond it a frame is nobody's
-    radius = {t: float(np.sqrt((((real_by_task[t] - mu) / sd - means[k]) ** 2).sum(-1)).max())
+    # a class's reach: REACH x the farthest of its own real frames from its mean; beyond it a frame is nobody's
+    radius = {t: REACH * float(np.sqrt((((real_by_task[t] - mu) / sd - means[k]) ** 2).sum(-1)).max())
               for k, t in enumerate(names)}
     z = (replayed - mu) / sd
     dist = np.sqrt(((z[:, None, :] - means[None]) ** 2).sum(-1))

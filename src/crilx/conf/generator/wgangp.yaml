@@ -15,3 +15,5 @@ betas: [0.0, 0.9]
 critic_norm: layer
 conditioning: projection
 ema_decay: 0.999
+augment: []             # differentiable augmentation of what the critic sees: color, translation, cutout
+task_bias: ${budget.gan_task_bias}   # a per-task output-bias image set from the task's mean real frame

@@ -23,6 +23,7 @@ budget:
   predictor_batch: 32
   video_clip: 16
   gan_width: 32
+  gan_task_bias: true   # 200 critic steps draw noise without it (experiments/quick/NOTES.md, generator recipe)
   predictor_width: 32
 eval:
   episodes: 10          # after tasks 1 and 2

@@ -19,6 +19,7 @@ budget:
   predictor_batch: 32
   video_clip: 13
   gan_width: 16
+  gan_task_bias: true
   predictor_width: 16
 eval:
   episodes: 1
