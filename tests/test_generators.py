@@ -132,12 +132,12 @@ def test_task_bias_draws_each_tasks_mean_scene_from_the_first_step():
         got = gen.sample(8, task).reshape(-1, 3).mean(0)
         want = frames[tasks == task].reshape(-1, 3).mean(0)
         assert np.abs(got - want).max() < 25, (task, got, want)
-    before = gen.gen.task_bias.detach().clone()
+    before = gen.gen.task_bias.bias.detach().clone()
     gen.fit(frames[tasks == 0], tasks[tasks == 0], steps=1, batch_size=8)  # set once a task, then only trained
-    assert torch.allclose(gen.gen.task_bias[1], before[1])
+    assert torch.allclose(gen.gen.task_bias.bias[1], before[1])
     plain = _build("wgangp")
     assert gen.memory_bytes() - plain.memory_bytes() >= 2 * (2 * 3 * 64 * 64 * 4)  # in the live and averaged copies
-    assert plain.gen.task_bias is None and "bias_set" not in plain.gen.state_dict()
+    assert plain.gen.task_bias is None and not any("task_bias" in k for k in plain.gen.state_dict())
 
 
 def test_task_bias_and_augment_resume_exactly():

@@ -191,3 +191,14 @@ def test_the_ema_generator_stays_out_of_every_graph(trajs: Trajectories) -> None
     model.fit(trajs, steps=10, batch_size=2)  # n_critic 5: two generator updates, two EMA updates
     params = list(model.generator_ema.parameters())
     assert all(p.grad_fn is None and not p.requires_grad and p.is_leaf for p in params)
+
+
+def test_task_bias_draws_each_tasks_mean_frame_from_the_first_step(trajs: Trajectories) -> None:
+    model = build(task_bias=True)
+    model.fit(trajs, steps=1, batch_size=2)
+    frame_task = trajs.frame_task()
+    for task in (0, 1):
+        got = model.sample(6, task).reshape(-1, 3).mean(0)
+        want = trajs.frames[frame_task == task].reshape(-1, 3).mean(0)
+        assert np.abs(got - want).max() < 25, (task, got, want)
+    assert build().generator.task_bias is None

@@ -198,6 +198,7 @@ class MoCoGANSchema(FitSchema):
     n_critic: int = MISSING
     gp_lambda: float = MISSING
     ema_decay: float = MISSING
+    task_bias: bool = False
 
 
 @dataclass

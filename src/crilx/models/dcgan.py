@@ -81,6 +81,44 @@ class DCGANEncoder(nn.Module):
         return self.net(images)
 
 
+class TaskBias(nn.Module):
+    """A learned output-bias image per task, added to a generator's pre-tanh output.
+
+    Why: every first frame (and most frames) of a task show the same scene -- table, arm, walls, the
+    object -- so a generator that starts from the task's mean real frame draws the scene from its first
+    step, and its weights only have to learn what varies. `set_from` initialises a task's bias once, the
+    first time real frames of it are seen (atanh of their mean, so that tanh gives the mean back); after
+    that it is trained like any weight, and kept in the state like any weight: 3 x 64 x 64 numbers a task.
+    """
+
+    def __init__(self, num_tasks: int) -> None:
+        super().__init__()
+        self.bias = nn.Parameter(torch.zeros(num_tasks, 3, IMAGE_SIZE, IMAGE_SIZE))
+        self.register_buffer("is_set", torch.zeros(num_tasks, dtype=torch.bool))
+
+    def forward(self, pre: torch.Tensor, task: torch.Tensor) -> torch.Tensor:
+        return pre + self.bias[task]
+
+    @torch.no_grad()
+    def set_from(self, images: torch.Tensor, tasks: torch.Tensor) -> list[int]:
+        """images (N, 64, 64, 3) uint8 with tasks (N,): set the bias of each task not set before; the tasks set."""
+        from crilx.frames import uint8_to_float
+
+        fresh = [int(t) for t in torch.unique(tasks) if not self.is_set[int(t)]]
+        for t in fresh:
+            mean = uint8_to_float(images[tasks == t]).mean(0)
+            self.bias[t] = torch.atanh(mean.clamp(-0.95, 0.95))
+            self.is_set[t] = True
+        return fresh
+
+    @torch.no_grad()
+    def copy_tasks(self, other: TaskBias, tasks: list[int]) -> None:
+        """Take `other`'s bias for `tasks` (an averaged copy of a generator follows its live one's initialisation)."""
+        for t in tasks:
+            self.bias[t] = other.bias[t]
+            self.is_set[t] = True
+
+
 def dcgan_init(module: nn.Module) -> None:
     """DCGAN's initialisation (N(0, 0.02) convs, linears and embeddings, N(1, 0.02) norm scales), which its published
     learning rate and betas were tuned for; apply with `model.apply(dcgan_init)`."""

@@ -72,6 +72,8 @@ class MoCoGANConfig:
     n_critic: int = 5
     ema_decay: float = 0.999
     """decay of the sampling copy of the generator; 0 samples from the live generator"""
+    task_bias: bool = False
+    """a per-task output-bias image set from the task's mean real frame (`crilx.models.dcgan.TaskBias`)"""
     log_every: int = 100
     """steps between calls of `fit`'s `log`"""
     render_chunk: int = 512
@@ -146,7 +148,7 @@ class MoCoGAN:
         cfg = self.cfg
         with torch.random.fork_rng(devices=[]):  # the same weights whatever the device, global RNG untouched
             torch.manual_seed(seed)
-            self.generator = VideoGenerator(num_tasks, cfg.dim_content, cfg.dim_motion, cfg.gen_base)
+            self.generator = VideoGenerator(num_tasks, cfg.dim_content, cfg.dim_motion, cfg.gen_base, cfg.task_bias)
             self.image_critic = ImageCritic(num_tasks, cfg.critic_base)
             self.video_critic = VideoCritic(num_tasks, cfg.video_critic_base or cfg.critic_base)
         for m in self._modules():
@@ -184,6 +186,10 @@ class MoCoGAN:
         if trajs.task.min() < 0 or trajs.task.max() >= self.num_tasks:
             raise ValueError(f"task ids must lie in [0, {self.num_tasks}), got {np.unique(trajs.task).tolist()}")
         bank = EpisodeBank(trajs, self.device)
+        if self.generator.task_bias is not None:
+            frame_task = torch.as_tensor(trajs.frame_task(), device=self.device)
+            fresh = self.generator.task_bias.set_from(bank.frames, frame_task)
+            self.generator_ema.task_bias.copy_tasks(self.generator.task_bias, fresh)
         for m in self._modules():
             m.train()
         out = self.loop.run(

@@ -18,7 +18,7 @@ import itertools
 import torch
 from torch import nn
 
-from crilx.models.dcgan import DCGANDecoder, DCGANEncoder, dcgan_init, one_hot
+from crilx.models.dcgan import DCGANDecoder, DCGANEncoder, TaskBias, dcgan_init, one_hot
 
 # Each of the video critic's four 3D convolutions has a temporal kernel of 4 without padding (as in
 # MoCoGAN) and so shortens a clip by 3 frames; a clip must leave at least one frame after them.
@@ -70,12 +70,14 @@ class VideoGenerator(nn.Module):
     (trajectories of unequal length) in chunks that fit memory.
     """
 
-    def __init__(self, num_tasks: int, dim_content: int = 50, dim_motion: int = 10, base: int = 64) -> None:
+    def __init__(self, num_tasks: int, dim_content: int = 50, dim_motion: int = 10, base: int = 64,
+                 task_bias: bool = False) -> None:
         super().__init__()
         self.num_tasks, self.dim_content, self.dim_motion = num_tasks, dim_content, dim_motion
         self.motion = MotionGRU(dim_motion, dim_motion, num_tasks)
-        self.frames = DCGANDecoder(self.latent_dim, base=base, out_channels=3, norm="batch")
+        self.frames = DCGANDecoder(self.latent_dim, base=base, out_channels=3, norm="batch", out_activation=False)
         self.frames.apply(dcgan_init)
+        self.task_bias = TaskBias(num_tasks) if task_bias else None  # the task's mean frame (crilx.models.dcgan)
 
     @property
     def latent_dim(self) -> int:
@@ -94,7 +96,10 @@ class VideoGenerator(nn.Module):
 
     def render(self, latents: torch.Tensor) -> torch.Tensor:
         """(M, latent_dim) -> (M, 3, 64, 64) frames in [-1, 1]."""
-        return self.frames(latents)
+        pre = self.frames(latents)
+        if self.task_bias is not None:
+            pre = self.task_bias(pre, latents[:, -self.num_tasks :].argmax(1))  # the latent ends with the one-hot task
+        return torch.tanh(pre)
 
     def clips(self, task: torch.Tensor, length: int, rng: torch.Generator) -> torch.Tensor:
         """task (B,) int -> (B, 3, length, 64, 64) clips in [-1, 1], the layout Conv3d expects."""

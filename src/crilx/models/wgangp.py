@@ -26,11 +26,11 @@ Two options for learning from a few frames in a few hundred steps (both off in t
 
 - `augment`: differentiable augmentation of everything the critic sees (`crilx.models.diffaugment`),
   so that it cannot memorise the 20 first frames of a task.
-- `task_bias`: a learned output-bias image per task, added before the tanh and set from the mean of a
-  task's real frames the first time the task is fitted. The scene of a task's first frames (table, arm,
+- `task_bias`: a learned output-bias image per task (`crilx.models.dcgan.TaskBias`), set from the mean of
+  a task's real frames the first time the task is fitted. The scene of a task's first frames (table, arm,
   walls) is the same in every episode; with the bias the generator draws it from its first step and its
   weights only have to learn what varies (where the object or goal is). It is a generator parameter
-  (3 x 64 x 64 numbers a task, counted in `memory_bytes`), not kept data: it is trained like every other.
+  (counted in `memory_bytes`), not kept data: it is trained like every other.
 """
 
 from __future__ import annotations
@@ -44,7 +44,9 @@ import torch
 from torch import nn
 
 from crilx.frames import frames_with_tasks, render_in_batches, uint8_to_float
-from crilx.models.dcgan import DCGANDecoder, DCGANEncoder, dcgan_initialised, make_generator, num_bytes, one_hot, seeded
+from crilx.models.dcgan import (
+    DCGANDecoder, DCGANEncoder, TaskBias, dcgan_initialised, make_generator, num_bytes, one_hot, seeded,
+)
 from crilx.models.diffaugment import check_policy, diff_augment
 from crilx.models.registry import FRAME_GENERATORS, LogFn
 from crilx.train.fit_loop import FitLoop
@@ -59,28 +61,11 @@ class ConditionalGenerator(nn.Module):
         super().__init__()
         self.num_tasks = num_tasks
         self.decoder = DCGANDecoder(z_dim + num_tasks, base, norm="batch", out_activation=False)
-        # per task: an output bias (pre-tanh) and whether it was set from real frames yet (see the module docstring)
-        self.task_bias = nn.Parameter(torch.zeros(num_tasks, 3, 64, 64)) if task_bias else None
-        if task_bias:
-            self.register_buffer("bias_set", torch.zeros(num_tasks, dtype=torch.bool))
+        self.task_bias = TaskBias(num_tasks) if task_bias else None
 
     def forward(self, z: torch.Tensor, task: torch.Tensor) -> torch.Tensor:
         pre = self.decoder(torch.cat([z, one_hot(task, self.num_tasks)], 1))
-        if self.task_bias is not None:
-            pre = pre + self.task_bias[task]
-        return torch.tanh(pre)
-
-    @torch.no_grad()
-    def set_bias_from(self, images: torch.Tensor, tasks: torch.Tensor) -> list[int]:
-        """Set the bias of every task in `tasks` not set before to atanh of its mean image; the tasks it set."""
-        if self.task_bias is None:
-            return []
-        fresh = [int(t) for t in torch.unique(tasks) if not self.bias_set[int(t)]]
-        for t in fresh:
-            mean = uint8_to_float(images[tasks == t]).mean(0)
-            self.task_bias[t] = torch.atanh(mean.clamp(-0.95, 0.95))
-            self.bias_set[t] = True
-        return fresh
+        return torch.tanh(pre if self.task_bias is None else self.task_bias(pre, task))
 
 
 class ConditionalCritic(nn.Module):
@@ -158,9 +143,8 @@ class WGANGP(Checkpointed):
             progress: bool = False, log: LogFn | None = None) -> dict:
         """`steps` critic updates on frames (N, 64, 64, 3) uint8 with task_ids (N,); see the module docstring."""
         data, tasks = frames_with_tasks(frames, task_ids, self.device)
-        for t in self.gen.set_bias_from(data, tasks):
-            self.gen_ema.task_bias.data[t] = self.gen.task_bias.data[t]
-            self.gen_ema.bias_set[t] = True
+        if self.gen.task_bias is not None:
+            self.gen_ema.task_bias.copy_tasks(self.gen.task_bias, self.gen.task_bias.set_from(data, tasks))
         self.gen.train()
         self.critic.train()
         finish = partial(self._recalibrate_ema, tasks, batch_size)

@@ -17,3 +17,4 @@ betas: [0.0, 0.9]
 n_critic: 5
 gp_lambda: 10.0
 ema_decay: 0.999
+task_bias: ${budget.gan_task_bias}   # a per-task output-bias image set from the task's mean real frame
