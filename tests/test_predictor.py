@@ -101,3 +101,13 @@ def test_rejects_mismatched_lengths():
     src, actions, dst, tasks = _transitions(_moving_square(2, 5, seed=0))
     with pytest.raises(ValueError):
         _build().fit(src, actions[:-1], dst, tasks, steps=1, batch_size=4)
+
+
+def test_input_noise_is_seen_in_training_only():
+    data = _transitions(_moving_square(4, 8, seed=0))
+    clean, noisy = _build(), _build(input_noise=0.3)
+    a, b = clean.fit(*data, steps=3, batch_size=8), noisy.fit(*data, steps=3, batch_size=8)
+    assert np.isfinite(b["mse"]) and a["mse"] != b["mse"]  # the noisy inputs are what it learned from
+    frames = torch.zeros(2, 3, 64, 64)
+    step = noisy.step(frames, torch.ones(2, dtype=torch.long), torch.zeros(2, dtype=torch.long))
+    assert torch.equal(step, noisy.step(frames, torch.ones(2, dtype=torch.long), torch.zeros(2, dtype=torch.long)))

@@ -208,6 +208,7 @@ class EncDecSchema(FitSchema):
     embed_dim: int = MISSING
     residual: bool = MISSING
     lr: float = MISSING
+    input_noise: float = 0.0
 
 
 @dataclass

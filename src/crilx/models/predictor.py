@@ -13,6 +13,10 @@ inputs, a blurred goal would be lost for the rest of the trajectory. At
 initialisation the change is near zero, so the untrained predictor copies its
 input, the honest baseline.
 
+Another, off by default (`input_noise`): Gaussian noise on the input frames in training, the target
+left clean. In a rollout the predictor's own small errors are fed back as inputs and pile up into
+noise within 20 steps; trained on noisy inputs, each step also removes some of it.
+
 Weights start from PyTorch's default initialisation, not DCGAN's N(0, 0.02): that
 one is tuned for adversarial training, and a regression from so small weights
 learns several times slower here.
@@ -78,12 +82,14 @@ class EncDecPredictor(Checkpointed):
         num_actions: int = 7,  # the policy's discrete actions
         base_channels: int = 64, code_dim: int = 64, embed_dim: int = 64, norm: str = "batch", residual: bool = True,
         lr: float = 2e-4, betas: Sequence[float] = (0.9, 0.999),  # optimiser
+        input_noise: float = 0.0,  # std of Gaussian noise on training inputs (module docstring)
         eval_batch: int = 256,  # open-loop rollouts
         snapshot_every: int = 100, log_every: int = 50,  # the fit loop's: guard snapshots, log records
     ) -> None:
         self.num_tasks, self.num_actions = num_tasks, num_actions
         self.device = torch.device(device)
         self.eval_batch = eval_batch
+        self.input_noise = float(input_noise)
         self.net = seeded(
             seed, lambda: EncoderDecoder(num_tasks, num_actions, base_channels, code_dim, embed_dim, norm, residual)
         ).to(self.device)
@@ -116,7 +122,10 @@ class EncDecPredictor(Checkpointed):
         """One MSE update on a batch of transitions drawn uniformly; None when the guard rolled back."""
         idx = torch.randint(len(x_all), (batch_size,), generator=self.rng, device=self.device)
         x, y = uint8_to_float(x_all[idx]), uint8_to_float(y_all[idx])
-        loss = (self.net(x, a_all[idx], t_all[idx]) - y).pow(2).mean()
+        seen = x
+        if self.input_noise > 0:
+            seen = x + self.input_noise * torch.randn(x.shape, generator=self.rng, device=self.device)
+        loss = (self.net(seen, a_all[idx], t_all[idx]) - y).pow(2).mean()
         if not self.loop.update(loss, self.opt):
             return None
         return {"mse": loss.detach(), "copy_mse": (x - y).pow(2).mean()}

@@ -11,3 +11,4 @@ code_dim: 64
 embed_dim: 64
 residual: true
 lr: 2.0e-4
+input_noise: 0.0        # std of Gaussian noise on training inputs ([-1, 1] scale); see crilx.models.predictor
