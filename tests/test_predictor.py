@@ -111,3 +111,21 @@ def test_input_noise_is_seen_in_training_only():
     frames = torch.zeros(2, 3, 64, 64)
     step = noisy.step(frames, torch.ones(2, dtype=torch.long), torch.zeros(2, dtype=torch.long))
     assert torch.equal(step, noisy.step(frames, torch.ones(2, dtype=torch.long), torch.zeros(2, dtype=torch.long)))
+
+
+def test_rollout_steps_trains_on_chained_runs_only():
+    trajs = _moving_square(4, 8, seed=0)
+    s, d, a = trajs.transitions()
+    data = (trajs.frames[s], a, trajs.frames[d], trajs.frame_task()[s])
+    chained = np.r_[s[1:] == d[:-1], False]
+    pred = _build(rollout_steps=3)
+    starts = pred._sequence_starts(len(s), chained).numpy()
+    for j in starts:  # every run of 3 stays inside one episode
+        assert chained[j] and chained[j + 1]
+    assert len(starts) == 4 * (7 - 2)  # 7 transitions an episode, runs of 3 start at 5 of them
+    out = pred.fit(*data, steps=3, batch_size=8, chained=chained)
+    assert np.isfinite(out["mse"])
+    with pytest.raises(ValueError, match="needs `chained`"):
+        pred.fit(*data, steps=1, batch_size=8)
+    with pytest.raises(ValueError, match="at least 1"):
+        _build(rollout_steps=0)

@@ -209,6 +209,7 @@ class EncDecSchema(FitSchema):
     residual: bool = MISSING
     lr: float = MISSING
     input_noise: float = 0.0
+    rollout_steps: int = 1
 
 
 @dataclass

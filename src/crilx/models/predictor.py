@@ -17,6 +17,10 @@ Another, off by default (`input_noise`): Gaussian noise on the input frames in t
 left clean. In a rollout the predictor's own small errors are fed back as inputs and pile up into
 noise within 20 steps; trained on noisy inputs, each step also removes some of it.
 
+A third, off by default (`rollout_steps` K): training on runs of K chained transitions of one episode,
+each prediction fed back as the next input and the loss averaged over the K predicted frames, so that the
+loss sees the error that compounds in a rollout, not only the one-step error.
+
 Weights start from PyTorch's default initialisation, not DCGAN's N(0, 0.02): that
 one is tuned for adversarial training, and a regression from so small weights
 learns several times slower here.
@@ -83,6 +87,7 @@ class EncDecPredictor(Checkpointed):
         base_channels: int = 64, code_dim: int = 64, embed_dim: int = 64, norm: str = "batch", residual: bool = True,
         lr: float = 2e-4, betas: Sequence[float] = (0.9, 0.999),  # optimiser
         input_noise: float = 0.0,  # std of Gaussian noise on training inputs (module docstring)
+        rollout_steps: int = 1,  # predictions chained per training sequence (module docstring)
         eval_batch: int = 256,  # open-loop rollouts
         snapshot_every: int = 100, log_every: int = 50,  # the fit loop's: guard snapshots, log records
     ) -> None:
@@ -90,6 +95,9 @@ class EncDecPredictor(Checkpointed):
         self.device = torch.device(device)
         self.eval_batch = eval_batch
         self.input_noise = float(input_noise)
+        if int(rollout_steps) < 1:
+            raise ValueError(f"predictor rollout_steps must be at least 1, got {rollout_steps}")
+        self.rollout_steps = int(rollout_steps)
         self.net = seeded(
             seed, lambda: EncoderDecoder(num_tasks, num_actions, base_channels, code_dim, embed_dim, norm, residual)
         ).to(self.device)
@@ -100,9 +108,12 @@ class EncDecPredictor(Checkpointed):
 
     # -- training --------------------------------------------------------------
     def fit(self, src: np.ndarray, actions: np.ndarray, dst: np.ndarray, task_ids: np.ndarray, steps: int,
-            batch_size: int, progress: bool = False, log: LogFn | None = None) -> dict:
+            batch_size: int, progress: bool = False, log: LogFn | None = None,
+            chained: np.ndarray | None = None) -> dict:
         """`steps` updates on transitions: src/dst (M, 64, 64, 3) uint8, actions (M,), task_ids (M,).
 
+        `chained` (M,) bool says which transitions continue into the next one (its dst is the next one's
+        src); with `rollout_steps` K > 1 training needs it, and learns from runs of K chained transitions.
         The summary's `mse` is on [-1, 1] pixels (the training loss); `copy_mse` is what
         copying the input would score on the same batches, for scale.
         """
@@ -111,24 +122,55 @@ class EncDecPredictor(Checkpointed):
         t_all = torch.as_tensor(np.asarray(task_ids), dtype=torch.long, device=self.device)
         if not (len(x_all) == len(y_all) == len(a_all) == len(t_all)) or not len(x_all):
             raise ValueError("src, actions, dst and task_ids must have the same, non-zero length")
+        starts = self._sequence_starts(len(x_all), chained)
         self.net.train()
-        step = partial(self._train_step, x_all, a_all, y_all, t_all, batch_size)
+        step = partial(self._train_step, x_all, a_all, y_all, t_all, starts, batch_size)
         return self.loop.run(step, steps, batch_size, progress=progress, log=log)
 
+    def _sequence_starts(self, m: int, chained: np.ndarray | None) -> torch.Tensor | None:
+        """Transitions that start a run of `rollout_steps` chained ones (None: single transitions)."""
+        k = self.rollout_steps
+        if k == 1:
+            return None
+        if chained is None or len(chained) != m:
+            raise ValueError(f"rollout_steps={k} needs `chained`, one flag per transition ({m})")
+        c = np.asarray(chained, bool)
+        ok = np.ones(max(m - k + 1, 0), bool)
+        for i in range(k - 1):
+            ok &= c[i : i + len(ok)]
+        if not ok.any():
+            raise ValueError(f"no run of {k} chained transitions to train rollout_steps={k} on")
+        return torch.as_tensor(np.flatnonzero(ok), device=self.device)
+
     def _train_step(
-        self, x_all: torch.Tensor, a_all: torch.Tensor, y_all: torch.Tensor, t_all: torch.Tensor, batch_size: int,
-        step: int,
+        self, x_all: torch.Tensor, a_all: torch.Tensor, y_all: torch.Tensor, t_all: torch.Tensor,
+        starts: torch.Tensor | None, batch_size: int, step: int,
     ) -> dict[str, torch.Tensor] | None:
-        """One MSE update on a batch of transitions drawn uniformly; None when the guard rolled back."""
-        idx = torch.randint(len(x_all), (batch_size,), generator=self.rng, device=self.device)
-        x, y = uint8_to_float(x_all[idx]), uint8_to_float(y_all[idx])
+        """One MSE update; None when the guard rolled back.
+
+        Single transitions drawn uniformly, or (rollout_steps K > 1) batch_size // K runs of K chained
+        transitions, each prediction fed back as the next input, so a step predicts as many frames either way.
+        """
+        k = self.rollout_steps
+        if starts is None:
+            idx = torch.randint(len(x_all), (batch_size,), generator=self.rng, device=self.device)
+        else:
+            pick = torch.randint(len(starts), (max(1, batch_size // k),), generator=self.rng, device=self.device)
+            idx = starts[pick]
+        x = uint8_to_float(x_all[idx])
         seen = x
         if self.input_noise > 0:
             seen = x + self.input_noise * torch.randn(x.shape, generator=self.rng, device=self.device)
-        loss = (self.net(seen, a_all[idx], t_all[idx]) - y).pow(2).mean()
+        loss = x.new_zeros(())
+        for i in range(k):
+            y = uint8_to_float(y_all[idx + i])
+            seen = self.net(seen, a_all[idx + i], t_all[idx + i])
+            loss = loss + (seen - y).pow(2).mean() / k
+            if i == 0:
+                copy = (x - y).pow(2).mean()
         if not self.loop.update(loss, self.opt):
             return None
-        return {"mse": loss.detach(), "copy_mse": (x - y).pow(2).mean()}
+        return {"mse": loss.detach(), "copy_mse": copy}
 
     # -- use ---------------------------------------------------------------------
     def step(self, frames: torch.Tensor, actions: torch.Tensor, task_ids: torch.Tensor) -> torch.Tensor:

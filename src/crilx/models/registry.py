@@ -90,8 +90,10 @@ class NextFramePredictor(Kept, Protocol):
         batch_size: int,
         progress: bool = False,
         log: LogFn | None = None,
+        chained: np.ndarray | None = None,
     ) -> dict:
-        """src/dst (M, 64, 64, 3) uint8 consecutive frames, actions (M,), task_ids (M,)."""
+        """src/dst (M, 64, 64, 3) uint8 consecutive frames, actions (M,), task_ids (M,); `chained` (M,) bool:
+        which transitions continue into the next one (for predictors trained on multi-step rollouts)."""
         ...
 
     def step(self, frames: torch.Tensor, actions: torch.Tensor, task_ids: torch.Tensor) -> torch.Tensor:
