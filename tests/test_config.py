@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 from hydra.errors import HydraException, MissingConfigException
+from omegaconf import OmegaConf
 
 from crilx.components import registries
 from crilx.config import ConfigError, compose_config, group_options
@@ -49,6 +50,20 @@ def test_presets_set_budgets_that_components_read():
     paper = compose_config(["+method=cril", "preset=paper"])
     assert smoke.generator.steps < paper.generator.steps
     assert paper.train.batch_size == 1024
+    # the GANs' task bias: on at the CPU budgets, the paper's recipe at the paper's; it reaches every GAN
+    assert smoke.generator.task_bias and not paper.generator.task_bias
+    assert compose_config(["+method=tdgr"]).generator.task_bias
+    assert compose_config(["+method=dgr", "preset=paper"]).generator.task_bias is False
+
+
+def test_ten_task_preset_is_the_quick_budget_over_the_papers_sequence():
+    from crilx.config import tasks_of
+
+    ten, quick, paper = (compose_config(["+method=cril", f"preset={p}"]) for p in ("ten", "quick", "paper"))
+    assert tasks_of(ten) == tasks_of(paper) and len(tasks_of(ten)) == 10
+    for key in ("data.train_episodes", "train.epochs", "budget.generator_steps", "budget.gan_width"):
+        assert OmegaConf.select(ten, key) == OmegaConf.select(quick, key), key
+    assert ten.eval.episodes < quick.eval.episodes and ten.eval.final_episodes == 30
 
 
 def test_unknown_method_names_what_exists():
