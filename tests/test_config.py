@@ -54,6 +54,7 @@ def test_presets_set_budgets_that_components_read():
     assert smoke.generator.task_bias and not paper.generator.task_bias
     assert compose_config(["+method=tdgr"]).generator.task_bias
     assert compose_config(["+method=dgr", "preset=paper"]).generator.task_bias is False
+    assert (smoke.predictor.rollout_steps, paper.predictor.rollout_steps) == (4, 1)  # the paper's single transitions
 
 
 def test_ten_task_preset_is_the_quick_budget_over_the_papers_sequence():

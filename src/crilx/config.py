@@ -70,6 +70,7 @@ class BudgetSchema:
     gan_width: int = 64
     gan_task_bias: bool = False
     predictor_width: int = 64
+    predictor_rollout_steps: int = 1
 
 
 @dataclass

@@ -55,6 +55,8 @@ budget:
   gan_task_bias: false  # GAN generators add a per-task output-bias image set from the task's mean real frame
                         # (crilx.models.wgangp): the scene from the first step, for budgets of a few hundred steps
   predictor_width: 64
+  predictor_rollout_steps: 1  # the predictor learns from runs of this many chained transitions, its predictions
+                              # fed back (crilx.models.predictor); 1: single transitions, the paper's
 
 eval:
   episodes: 10          # closed-loop rollouts per learned task after each intermediate task; 0: none there

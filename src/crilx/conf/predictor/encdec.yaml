@@ -12,4 +12,4 @@ embed_dim: 64
 residual: true
 lr: 2.0e-4
 input_noise: 0.0        # std of Gaussian noise on training inputs ([-1, 1] scale); see crilx.models.predictor
-rollout_steps: 1         # predictions chained per training sequence (loss over a rollout); see crilx.models.predictor
+rollout_steps: ${budget.predictor_rollout_steps}   # predictions chained per training sequence; see crilx.models.predictor

@@ -21,6 +21,7 @@ budget:
   gan_width: 16
   gan_task_bias: true
   predictor_width: 16
+  predictor_rollout_steps: 4
 eval:
   episodes: 1
   final_episodes: 1

@@ -24,6 +24,7 @@ budget:
   gan_width: 32
   gan_task_bias: true
   predictor_width: 32
+  predictor_rollout_steps: 4   # 20-step open-loop error below copying (experiments/replay/README.md)
 eval:
   episodes: 5           # after tasks 1-9
   final_episodes: 30    # after the last task
