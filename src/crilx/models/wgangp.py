@@ -45,7 +45,14 @@ from torch import nn
 
 from crilx.frames import frames_with_tasks, render_in_batches, uint8_to_float
 from crilx.models.dcgan import (
-    DCGANDecoder, DCGANEncoder, TaskBias, dcgan_initialised, make_generator, num_bytes, one_hot, seeded,
+    DCGANDecoder,
+    DCGANEncoder,
+    TaskBias,
+    dcgan_initialised,
+    make_generator,
+    num_bytes,
+    one_hot,
+    seeded,
 )
 from crilx.models.diffaugment import check_policy, diff_augment
 from crilx.models.registry import FRAME_GENERATORS, LogFn
