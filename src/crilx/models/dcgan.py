@@ -13,6 +13,8 @@ from typing import TypeVar
 import torch
 from torch import nn
 
+from crilx.frames import uint8_to_float
+
 IMAGE_SIZE = 64
 NORMS = ("batch", "layer", "none")
 T = TypeVar("T")
@@ -102,8 +104,6 @@ class TaskBias(nn.Module):
     @torch.no_grad()
     def set_from(self, images: torch.Tensor, tasks: torch.Tensor) -> list[int]:
         """images (N, 64, 64, 3) uint8 with tasks (N,): set the bias of each task not set before; the tasks set."""
-        from crilx.frames import uint8_to_float
-
         fresh = [int(t) for t in torch.unique(tasks) if not self.is_set[int(t)]]
         for t in fresh:
             mean = uint8_to_float(images[tasks == t]).mean(0)

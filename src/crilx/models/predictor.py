@@ -161,16 +161,14 @@ class EncDecPredictor(Checkpointed):
         seen = x
         if self.input_noise > 0:
             seen = x + self.input_noise * torch.randn(x.shape, generator=self.rng, device=self.device)
+        targets = [uint8_to_float(y_all[idx + i]) for i in range(k)]
         loss = x.new_zeros(())
-        for i in range(k):
-            y = uint8_to_float(y_all[idx + i])
+        for i, y in enumerate(targets):
             seen = self.net(seen, a_all[idx + i], t_all[idx + i])
             loss = loss + (seen - y).pow(2).mean() / k
-            if i == 0:
-                copy = (x - y).pow(2).mean()
         if not self.loop.update(loss, self.opt):
             return None
-        return {"mse": loss.detach(), "copy_mse": copy}
+        return {"mse": loss.detach(), "copy_mse": (x - targets[0]).pow(2).mean()}
 
     # -- use ---------------------------------------------------------------------
     def step(self, frames: torch.Tensor, actions: torch.Tensor, task_ids: torch.Tensor) -> torch.Tensor:
