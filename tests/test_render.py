@@ -100,6 +100,24 @@ def test_frames_stay_right_when_other_renderers_come_and_go():
     env.close()
 
 
+def test_frames_stay_right_when_an_older_env_is_dropped_without_closing():
+    """An env collected unclosed frees its GL objects by id; from the live env's context it used to delete
+    the live env's framebuffer, and every later frame came back wrong."""
+    import gc
+
+    older = DiscreteEnv("reach-v3")
+    older.reset(0)
+    older.step(1)
+    env = DiscreteEnv("button-press-v3")
+    reference = env.reset(4)
+    del older
+    gc.collect()
+    np.testing.assert_array_equal(env.reset(4), reference)
+    moved, _ = env.step(3)
+    assert _changed_pixels(reference, moved) > 0
+    env.close()
+
+
 def test_physics_only_steps_leave_the_same_state_as_full_steps():
     """A move's inner steps skip Meta-World's observation and reward; the state must not notice."""
 

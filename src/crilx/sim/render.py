@@ -125,7 +125,18 @@ class FrameRenderer:
         return np.flipud(self._out).copy()
 
     def close(self) -> None:
-        if self.gl is not None:
+        """Free this renderer's GL objects in its own context.
+
+        `MjrContext.free` deletes its framebuffers by id in whatever context is current; freed from another
+        renderer's context (as garbage collection would do it), it deletes that renderer's buffers, and its
+        frames come back wrong. So the own context is made current first, and an unclosed renderer closes
+        itself this way when it is collected.
+        """
+        if getattr(self, "gl", None) is not None:
+            self.gl.make_current()
             self.context.free()
             self.gl.free()
             self.gl = None
+
+    def __del__(self) -> None:
+        self.close()
