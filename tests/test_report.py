@@ -1,6 +1,7 @@
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 from matplotlib.image import imread
 
@@ -27,6 +28,11 @@ EXPECTED_FILES = {
     "headline.md",
     "budget.md",
     "end_reasons.md",
+    "success_by_task.png",
+    "success_by_task.pdf",
+    "accuracy_by_task.png",
+    "accuracy_by_task.pdf",
+    "success_matrix.png",
 }
 
 
@@ -374,3 +380,43 @@ def test_memory_table_shows_what_each_method_keeps_after_each_task(tmp_path):
     build_report(sweep, out)
     line = next(ln for ln in (out / "memory.md").read_text().splitlines() if ln.startswith("| rehearsal"))
     assert line.split("|")[3:6] == [" 1.0 ", " 2.0 ", " 3.0 "]
+
+
+def test_stage_curves_and_mean_matrices_by_hand(report):
+    from crilx.report.build import _mean_matrices, _stage_bands
+
+    sweep, _, _ = report
+    data = assemble(sweep)
+    bands, refs = _stage_bands(data.selections, "success")
+    cril = next(b for b in bands if b.method == "cril")
+    # success is accuracy / 2; after task 2: seed 1 (0.4+0.45)/2, seed 2 (0.35+0.4)/2
+    assert list(cril.steps) == [1, 2, 3]
+    assert cril.mean[1] == pytest.approx((0.425 + 0.375) / 2)
+    assert [r.label for r in refs] == ["joint (offline, final)"]
+    panels = dict(_mean_matrices(data.selections, "success"))
+    matrix = panels["cril (n=2)"]
+    assert matrix[2, 0] == pytest.approx(0.35) and matrix[1, 1] == pytest.approx(0.425)
+    assert np.isnan(matrix[0, 1])
+
+
+def test_paper_table_only_for_the_papers_ten_tasks(tmp_path, report):
+    from crilx.report.paper import PAPER_FINAL_ACCURACY, PAPER_TASKS
+
+    _, out, _ = report
+    assert not (out / "paper.md").exists()
+    n = len(PAPER_TASKS)
+    for method, seed, level in (("cril", 0, 0.8), ("cril", 1, 0.9), ("finetune", 0, 0.3)):
+        acc = [[level] * (i + 1) + [None] * (n - i - 1) for i in range(n)]
+        data = results(method, seed, [[level]], tasks=list(PAPER_TASKS), accuracy=acc,
+                       success=[[None if v is None else v / 2 for v in r] for r in acc], rollouts=[],
+                       curve=[], task_boundaries=[t * 100 for t in range(n)], status="complete",
+                       expert_success=[1.0] * n)
+        write_run(tmp_path / "ten", data)
+    build_report(tmp_path / "ten", tmp_path / "out")
+    rows = {ln.split("|")[1].strip(): [c.strip() for c in ln.split("|")[2:-1]]
+            for ln in (tmp_path / "out" / "paper.md").read_text().splitlines() if ln.startswith("| ") and "---" not in ln}
+    assert rows["cril"][0] == f"{PAPER_FINAL_ACCURACY['cril']:.2f}"
+    assert rows["cril"][1].startswith("0.850 ± 0.07")
+    assert rows["cril"][2] == f"{0.85 - PAPER_FINAL_ACCURACY['cril']:+.2f}"
+    assert rows["cril"][3].startswith("0.425")
+    assert rows["finetune"][2] == f"{0.3 - PAPER_FINAL_ACCURACY['finetune']:+.2f}"

@@ -21,7 +21,9 @@ from typing import Any
 from crilx import metrics
 from crilx.io import atomic_write_json, atomic_write_text
 from crilx.metrics import MIN_IDEAL
-from crilx.report import figures, readouts, tables
+import numpy as np
+
+from crilx.report import figures, paper, readouts, tables
 from crilx.report.collect import Collection, Row, Run, collect, find_replay, group_by_method
 
 log = logging.getLogger(__name__)
@@ -157,6 +159,9 @@ def _write_tables(out: Path, data: ReportData) -> list[Path]:
     fidelity = readouts.fidelity_table(by_method, data.tasks)
     if fidelity is not None:
         written.append(atomic_write_text(out / "fidelity.md", "# Replay fidelity\n\n" + fidelity))
+    if paper.applies(data.tasks):
+        written.append(atomic_write_text(out / "paper.md", "# crilx beside the paper (ten simulated tasks)\n\n"
+                                         + paper.comparison_table(_continual_first(by_method))))
     if data.final["success"] is not None:
         written.append(atomic_write_text(out / "end_reasons.md", "# Why closed-loop episodes ended\n\n"
                                          + readouts.end_reasons(by_method, data.tasks)))
@@ -198,6 +203,15 @@ def _write_figures(out: Path, data: ReportData) -> list[Path]:
         written += figures.save_figure(_success_bars(data.final["success"]), out, "success_bars")
     if data.panels:
         written += figures.save_figure(figures.replay_figure(data.panels), out, "replay", formats=("png",))
+    for metric in METRICS:
+        bands, refs = _stage_bands(data.selections, metric)
+        if bands:
+            fig = figures.stage_curve_figure(bands, data.tasks, metric, refs)
+            written += figures.save_figure(fig, out, f"{metric}_by_task")
+    heatmaps = _mean_matrices(data.selections, "success")
+    if heatmaps:
+        fig = figures.matrix_heatmaps_figure(heatmaps, "success")
+        written += figures.save_figure(fig, out, "success_matrix", formats=("png",))
     series = _fidelity_series(data)
     if series:
         fig = figures.fidelity_figure(series, readouts.FIDELITY[:4])
@@ -344,6 +358,48 @@ def _curve_data(selections: Mapping[str, Selection]) -> tuple[list[figures.Curve
         if band is not None:
             bands.append(band)
     return bands, refs
+
+
+def _stage_bands(selections: Mapping[str, Selection], metric: str
+                 ) -> tuple[list[figures.CurveBand], list[figures.Reference]]:
+    """Per continual method, the mean over learned tasks of each row of R (or S) against tasks learned; an
+    offline model, which has one row, is a reference line."""
+    bands, refs = [], []
+    for method, s in selections.items():
+        if any(r.offline for r in s.runs):
+            value = tables.stat(metrics.final_average(r.matrix(metric)) for r in s.runs if r.matrix(metric)).mean
+            if value is not None:
+                refs.append(figures.Reference(f"{method} (offline, final)", value, figures.method_colour(method)))
+            continue
+        curves = [[(i + 1, _row_mean(row)) for i, row in enumerate(r.matrix(metric) or ())] for r in s.runs]
+        band = figures.mean_curve(method, curves, method + (PARTIAL_MARK if s.partial_only else ""))
+        if band is not None:
+            bands.append(band)
+    return bands, refs
+
+
+def _mean_matrices(selections: Mapping[str, Selection], metric: str) -> list[tuple[str, np.ndarray]]:
+    """Each continual method's R (or S), averaged over seeds entry by entry."""
+    panels = []
+    for method, s in selections.items():
+        mats = [r.matrix(metric) for r in s.runs if not r.offline and r.matrix(metric)]
+        if not mats:
+            continue
+        n = max(len(row) for m in mats for row in m)
+        stack = np.full((len(mats), max(len(m) for m in mats), n), np.nan)
+        for k, m in enumerate(mats):
+            for i, row in enumerate(m):
+                stack[k, i, : len(row)] = [np.nan if v is None else v for v in row]
+        with np.errstate(invalid="ignore"):
+            count = np.sum(~np.isnan(stack), axis=0)
+            mean = np.where(count > 0, np.nansum(stack, axis=0) / np.maximum(count, 1), np.nan)
+        panels.append((f"{method} (n={len(mats)})", mean))
+    return panels
+
+
+def _row_mean(row: Row) -> float | None:
+    vals = [v for v in row if v is not None]
+    return sum(vals) / len(vals) if vals else None
 
 
 def _boundaries(selections: Mapping[str, Selection]) -> tuple[int, ...]:
@@ -494,6 +550,7 @@ def _readme(data: ReportData, written: Sequence[Path]) -> str:
         ("Table I (Omegas, final average, BWT, forgetting)", "table1"),
         ("Final success per task, with the expert ceiling", "success"),
         ("Final accuracy per task", "accuracy"),
+        ("crilx beside the paper's reported figures", "paper"),
     ]
     if "headline.md" in names:
         lines += ["## Headline", "", readouts.headline(_continual_first(_used_runs(data)))]
@@ -508,6 +565,9 @@ def _readme(data: ReportData, written: Sequence[Path]) -> str:
     for title, stem, fmt in (
         ("Forgetting curve", "forgetting_curve", "png"),
         ("Success rate per task", "success_bars", "png"),
+        ("Success after each task", "success_by_task", "png"),
+        ("Accuracy after each task", "accuracy_by_task", "png"),
+        ("Success matrix S of each method", "success_matrix", "png"),
         ("Replayed images", "replay", "png"),
         ("Replay fidelity across stages", "fidelity", "png"),
     ):

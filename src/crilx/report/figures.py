@@ -241,3 +241,62 @@ def _clean_curve(points: Sequence[tuple[int, float | None]]) -> tuple[np.ndarray
             by_step[int(step)] = float(acc)
     steps = sorted(by_step)
     return np.array(steps, dtype=float), np.array([by_step[s] for s in steps], dtype=float)
+
+
+def stage_curve_figure(bands: Sequence[CurveBand], task_names: Sequence[str], ylabel: str,
+                       references: Sequence[Reference] = ()) -> Figure:
+    """A metric averaged over the learned tasks after each task: the paper's forgetting curve drawn at task
+    ends, the only points where closed-loop success is measured."""
+    fig = Figure(figsize=(8.0, 4.4), layout="constrained")
+    ax = fig.add_subplot()
+    for band in bands:
+        colour = method_colour(band.method)
+        ax.plot(band.steps, band.mean, color=colour, linewidth=1.6, marker="o", markersize=3,
+                label=f"{band.label} (n={band.seeds})")
+        if np.any(band.std > 0):
+            lo, hi = np.clip(band.mean - band.std, 0, 1), np.clip(band.mean + band.std, 0, 1)
+            ax.fill_between(band.steps, lo, hi, color=colour, alpha=0.18, linewidth=0)
+    for ref in references:
+        ax.axhline(ref.value, color=ref.colour, linestyle="--", linewidth=1.0, label=ref.label)
+    ax.set_ylim(0.0, 1.08)
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.set_xlabel("tasks learned")
+    ax.set_ylabel(f"{ylabel} on all learned tasks")
+    ax.set_title(f"{ylabel.capitalize()} after each task (mean ± std over seeds)")
+    ax.grid(axis="y", color="0.9", linewidth=0.6)
+    ax.spines[["top", "right"]].set_visible(False)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+    if task_names:
+        key = ", ".join(f"T({i + 1}) {name}" for i, name in enumerate(task_names))
+        ax.text(0.0, -0.16, "\n".join(textwrap.wrap(key, 110)), transform=ax.transAxes, fontsize=7,
+                color="0.35", va="top")
+    return fig
+
+
+def matrix_heatmaps_figure(panels: Sequence[tuple[str, np.ndarray]], metric: str) -> Figure:
+    """One lower-triangular R (or S) per method, mean over seeds: row i is after task i, column j is task j."""
+    cols = min(4, max(1, len(panels)))
+    rows = -(-len(panels) // cols)
+    n = max((m.shape[1] for _, m in panels), default=1)
+    cell = 0.32 if n > 5 else 0.6
+    fig = Figure(figsize=(cols * (1.2 + cell * n), rows * (1.1 + cell * n)), layout="constrained")
+    axes = fig.subplots(rows, cols, squeeze=False)
+    image = None
+    for ax, (title, matrix) in zip(axes.flat, panels):
+        shown = np.ma.masked_invalid(np.asarray(matrix, dtype=float))
+        image = ax.imshow(shown, vmin=0.0, vmax=1.0, cmap="viridis", interpolation="nearest")
+        for (i, j), v in np.ndenumerate(matrix):
+            if np.isfinite(v):
+                ax.text(j, i, f"{v:.2f}"[1:] if v < 1 else "1", ha="center", va="center",
+                        fontsize=6 if n > 5 else 8, color="white" if v < 0.6 else "black")
+        ticks = np.arange(matrix.shape[1])
+        ax.set_xticks(ticks, [str(t + 1) for t in ticks], fontsize=7)
+        ax.set_yticks(np.arange(matrix.shape[0]), [str(t + 1) for t in range(matrix.shape[0])], fontsize=7)
+        ax.set_xlabel("task", fontsize=8)
+        ax.set_ylabel("after task", fontsize=8)
+        ax.set_title(title, fontsize=9)
+    for ax in list(axes.flat)[len(panels):]:
+        ax.set_axis_off()
+    if image is not None:
+        fig.colorbar(image, ax=axes, shrink=0.6, label=metric)
+    return fig
