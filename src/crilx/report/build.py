@@ -18,11 +18,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from crilx import metrics
 from crilx.io import atomic_write_json, atomic_write_text
 from crilx.metrics import MIN_IDEAL
-import numpy as np
-
 from crilx.report import figures, paper, readouts, tables
 from crilx.report.collect import Collection, Row, Run, collect, find_replay, group_by_method
 
