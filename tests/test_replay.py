@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import torch
 
 from conftest import run_tiny
-from crilx.replay.cril import imagine
+from crilx.replay.cril import end_on_argmax, end_on_peak, imagine
 from crilx.sim.actions import STOP
 
 
@@ -35,6 +36,40 @@ def test_imagined_trajectories_end_with_stop_or_at_the_cap():
         assert frames.dtype == np.uint8 and frames.shape[1:] == (64, 64, 3) and len(frames) == len(actions)
         assert actions[-1] == STOP or len(actions) == 3
     assert episodes[0][1].tolist() == [1, 1, 1]  # reached the cap without stopping
+
+
+def test_peak_end_stops_where_p_stop_peaks_after_the_shortest_demonstration():
+    p_stop = np.array([[0.30, 0.1, 0.1], [0.10, 0.4, 0.2], [0.05, 0.2, 0.3], [0.20, 0.1, 0.25]])
+    said = np.zeros_like(p_stop, dtype=bool)
+    said[1, 1] = True  # the second trajectory's policy said stop on frame 2
+    lengths, stops = end_on_peak(p_stop, said, min_length=1)
+    assert lengths.tolist() == [1, 2, 3] and stops.all()
+    lengths, _ = end_on_peak(p_stop, said, min_length=3)  # no end before the shortest demonstration
+    assert lengths.tolist() == [4, 2, 3]
+    lengths, stops = end_on_argmax(p_stop, said, min_length=3)
+    assert lengths.tolist() == [4, 2, 4] and stops.tolist() == [False, True, False]
+
+
+class _PeakingPolicy(torch.nn.Module):
+    """Always prefers +x, with p(stop) highest on frames of brightness near 0: the end is never argmax."""
+
+    def forward(self, x):
+        logits = torch.zeros(len(x), 7)
+        logits[:, 1] = 3.0
+        logits[:, STOP] = 2.0 - 10.0 * x.mean(dim=(1, 2, 3)) ** 2
+        return logits
+
+
+def test_imagined_trajectories_end_on_the_p_stop_peak_with_a_stop_label():
+    first = np.full((2, 64, 64, 3), 0, np.uint8)  # -1 in [-1, 1]: brightness 0 after four +0.25 steps
+    episodes = imagine(first, 0, _PeakingPolicy(), _BrightenPredictor(), cap=8, device=torch.device("cpu"),
+                       end="peak", min_length=2)
+    for _, actions in episodes:
+        assert len(actions) == 5 and actions.tolist() == [1, 1, 1, 1, STOP]
+    plain = imagine(first, 0, _PeakingPolicy(), _BrightenPredictor(), cap=8, device=torch.device("cpu"))
+    assert [len(a) for _, a in plain] == [8, 8] and plain[0][1][-1] == 1
+    with pytest.raises(ValueError, match="allowed: argmax, peak"):
+        imagine(first, 0, _PeakingPolicy(), _BrightenPredictor(), cap=8, device=torch.device("cpu"), end="soon")
 
 
 def test_cril_run_writes_its_diagnostics(tmp_path):

@@ -71,6 +71,7 @@ class BudgetSchema:
     gan_task_bias: bool = False
     predictor_width: int = 64
     predictor_rollout_steps: int = 1
+    imagine_end: str = "argmax"
 
 
 @dataclass
@@ -155,6 +156,7 @@ class DGRReplaySchema(ReplaySchema):
 @dataclass
 class CRILReplaySchema(ReplaySchema):
     length_margin: float = MISSING
+    imagine_end: str = MISSING  # a key of crilx.replay.cril.IMAGINATION_ENDS
 
 
 @dataclass

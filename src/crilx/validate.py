@@ -60,9 +60,14 @@ def check_settings(cfg: DictConfig) -> None:
                           "exactly one set, e.g. train.steps=N train.epochs=null or train.epochs=E train.steps=null")
     for key in ("data.heldout_episodes", "eval.episodes", "eval.final_episodes", "threads", "data.workers", "eval.workers",
                 "data.env.settle_steps", "data.env.msaa_samples") + tuple(
-        f"budget.{k}" for k in cfg.budget
+        f"budget.{k}" for k in cfg.budget if not isinstance(cfg.budget[k], str)
     ):
         _positive(cfg, key, allow_zero=True)
+    from crilx.replay.cril import IMAGINATION_ENDS
+
+    if cfg.budget.imagine_end not in IMAGINATION_ENDS:
+        raise ConfigError(f"budget.imagine_end={cfg.budget.imagine_end} is unknown; allowed: "
+                          f"{', '.join(IMAGINATION_ENDS)}")
     if cfg.train.bf16:
         import torch
 

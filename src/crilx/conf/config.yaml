@@ -57,6 +57,8 @@ budget:
   predictor_width: 64
   predictor_rollout_steps: 1  # the predictor learns from runs of this many chained transitions, its predictions
                               # fed back (crilx.models.predictor); 1: single transitions, the paper's
+  imagine_end: argmax   # where cril's imagined trajectories end: argmax (the paper's: the first frame the policy
+                        # says stop on, else the cap) or peak (else where p(stop) peaks; crilx.replay.cril)
 
 eval:
   episodes: 10          # closed-loop rollouts per learned task after each intermediate task; 0: none there

@@ -21,14 +21,48 @@ from crilx.sim.actions import NUM_ACTIONS, STOP
 from crilx.trajectories import Trajectories
 
 
+def end_on_argmax(p_stop: np.ndarray, said_stop: np.ndarray, min_length: int) -> tuple[np.ndarray, np.ndarray]:
+    """The paper's rule: a trajectory ends with stop on the first frame where stop is the policy's likeliest
+    action, else it runs to the cap and ends on a move. On imagined frames, which blur with every step, that
+    frame seldom comes.
+
+    p_stop, said_stop: (cap, n) -> (lengths (n,), whether each ends with STOP (n,)).
+    """
+    cap = p_stop.shape[0]
+    said = said_stop.any(0)
+    return np.where(said, said_stop.argmax(0), cap - 1) + 1, said
+
+
+def end_on_peak(p_stop: np.ndarray, said_stop: np.ndarray, min_length: int) -> tuple[np.ndarray, np.ndarray]:
+    """A trajectory ends where the policy said stop, else on the frame where p(stop) peaks among those at or
+    after the task's shortest demonstration length.
+
+    The previous policy has seen one stop frame per demonstration; its p(stop) on a blurred imagined frame
+    stays below the moves', but still rises where the task ends. Ending there keeps replay to the length of
+    a real trajectory and gives it the stop the policy must not forget, instead of cap frames of drift.
+    """
+    cap = p_stop.shape[0]
+    first = min(max(int(min_length), 1), cap) - 1
+    peak = first + p_stop[first:].argmax(0)
+    end = np.where(said_stop.any(0), np.minimum(said_stop.argmax(0), peak), peak)
+    return end + 1, np.ones(p_stop.shape[1], dtype=bool)
+
+
+IMAGINATION_ENDS = {"argmax": end_on_argmax, "peak": end_on_peak}
+
+
 @torch.inference_mode()
 def imagine(
-    first: np.ndarray, task: int, policy: torch.nn.Module, predictor: Any, cap: int, device: torch.device
+    first: np.ndarray, task: int, policy: torch.nn.Module, predictor: Any, cap: int, device: torch.device,
+    end: str = "argmax", min_length: int = 1,
 ) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Roll out every first frame at once; each trajectory ends with STOP or after `cap` frames.
+    """Roll out every first frame at once, the policy choosing each move and the predictor imagining the
+    next frame; `end` (a key of IMAGINATION_ENDS) decides where each trajectory ends, its last action STOP.
 
     first: (n, 64, 64, 3) uint8 -> n pairs (frames (T, 64, 64, 3) uint8, actions (T,) int64).
     """
+    if end not in IMAGINATION_ENDS:
+        raise ValueError(f"imagination end '{end}' is unknown; allowed: {', '.join(IMAGINATION_ENDS)}")
     was = policy.training
     policy.eval()
     n = len(first)
@@ -36,21 +70,31 @@ def imagine(
     tasks = torch.full((n,), task, dtype=torch.long, device=device)
     frames = torch.zeros((cap, n, 64, 64, 3), dtype=torch.uint8, device=device)
     actions = torch.zeros((cap, n), dtype=torch.long, device=device)
-    length = torch.full((n,), cap, dtype=torch.long, device=device)
+    p_stop = torch.zeros((cap, n), device=device)
+    said_stop = torch.zeros((cap, n), dtype=torch.bool, device=device)
     alive = torch.ones(n, dtype=torch.bool, device=device)
     for t in range(cap):
-        a = policy(x).argmax(1)
+        p = policy(x).softmax(1)
         frames[t] = float_to_uint8(x)
-        actions[t] = a
-        stopped = alive & (a == STOP)
-        length[stopped] = t + 1
-        alive &= ~stopped
+        p_stop[t] = p[:, STOP]
+        said_stop[t] = alive & (p.argmax(1) == STOP)
+        moves = p.clone()
+        moves[:, STOP] = -1.0
+        actions[t] = moves.argmax(1)  # the frame a trajectory ends on with stop is relabelled STOP below
+        alive &= ~said_stop[t]
         if not alive.any() or t == cap - 1:
             break
-        x = predictor.step(x, a, tasks)
+        x = predictor.step(x, actions[t], tasks)
     policy.train(was)
-    f, a, ln = frames.cpu().numpy(), actions.cpu().numpy(), length.cpu().numpy()
-    return [(f[: ln[i], i], a[: ln[i], i]) for i in range(n)]
+    f, a = frames.cpu().numpy(), actions.cpu().numpy()
+    ln, stops = IMAGINATION_ENDS[end](p_stop.cpu().numpy(), said_stop.cpu().numpy(), min_length)
+    out = []
+    for i in range(n):
+        acts = a[: ln[i], i].copy()
+        if stops[i]:
+            acts[-1] = STOP
+        out.append((f[: ln[i], i], acts))
+    return out
 
 
 @REPLAYS.register("cril")
@@ -59,20 +103,26 @@ class CRIL:
     keeps_real_data = False
     offline = False
 
-    def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int, length_margin: float) -> None:
+    def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int, length_margin: float,
+                 imagine_end: str = "argmax") -> None:
         self.device = device
         self.generator, self.gen_budget = build_part(cfg, FRAME_GENERATOR, num_tasks, device, seed)
         self.predictor, self.pred_budget = build_part(cfg, PREDICTOR, num_tasks, device, seed + 7,
                                                       num_actions=NUM_ACTIONS)
         self.length_margin = float(length_margin)
+        if imagine_end not in IMAGINATION_ENDS:
+            raise ValueError(f"replay.imagine_end={imagine_end} is unknown; allowed: {', '.join(IMAGINATION_ENDS)}")
+        self.imagine_end = imagine_end
         self.caps: dict[int, int] = {}  # per learned task: the longest demonstration, the rollout cap
+        self.shortest: dict[int, int] = {}  # per learned task: the shortest demonstration
 
     def before_task(self, ctx: StageContext) -> Trajectories:
         parts = []
         for task in sorted(self.caps):
             first = self.generator.sample(ctx.new_episodes, task)
             cap = max(2, int(round(self.caps[task] * self.length_margin)))
-            episodes = imagine(first, task, ctx.policy, self.predictor, cap, self.device)
+            episodes = imagine(first, task, ctx.policy, self.predictor, cap, self.device, self.imagine_end,
+                               min(self.shortest.get(task, 1), cap))
             parts.append(Trajectories.from_episodes(episodes, task, replayed=True))
         replay = Trajectories.concat(parts)
         save_replay_diagnostics(ctx.diag_dir, replay, ctx.task_names)
@@ -80,7 +130,8 @@ class CRIL:
 
     def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> dict[str, dict]:
         for task in ctx.tasks:
-            self.caps[task] = int(real.of_task(task).lengths.max())
+            lengths = real.of_task(task).lengths
+            self.caps[task], self.shortest[task] = int(lengths.max()), int(lengths.min())
         if ctx.last:
             return {}  # nothing is replayed after the last task; training now would only cost time
         mixed = Trajectories.concat([real, replay])
@@ -100,12 +151,13 @@ class CRIL:
 
     def state_dict(self) -> dict[str, Any]:
         return {"generator": self.generator.state_dict(), "predictor": self.predictor.state_dict(),
-                "caps": dict(self.caps)}
+                "caps": dict(self.caps), "shortest": dict(self.shortest)}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.generator.load_state_dict(state["generator"])
         self.predictor.load_state_dict(state["predictor"])
         self.caps = {int(k): int(v) for k, v in state["caps"].items()}
+        self.shortest = {int(k): int(v) for k, v in state.get("shortest", {}).items()}
 
     def memory_bytes(self) -> int:
         return int(self.generator.memory_bytes() + self.predictor.memory_bytes())

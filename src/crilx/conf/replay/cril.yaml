@@ -5,3 +5,4 @@ defaults:
 
 name: cril
 length_margin: 1.0      # rollout cap = margin x the task's longest demonstration
+imagine_end: ${budget.imagine_end}   # where an imagined trajectory ends (crilx.replay.cril.IMAGINATION_ENDS)
