@@ -67,6 +67,17 @@ def test_ten_task_preset_is_the_quick_budget_over_the_papers_sequence():
     assert ten.eval.episodes < quick.eval.episodes and ten.eval.final_episodes == 30
 
 
+def test_budget_scale_shrinks_the_paper_steps_and_keeps_its_widths_and_data():
+    full = compose_config(["+method=cril", "preset=paper"])
+    small = compose_config(["+method=cril", "preset=paper", "budget.scale=0.01"])
+    assert (full.train.epochs, full.generator.steps, full.predictor.steps) == (800, 20000, 20000)
+    assert (small.train.epochs, small.generator.steps, small.predictor.steps) == (8, 200, 200)
+    for key in ("train.batch_size", "data.train_episodes", "budget.gan_width", "budget.generator_batch"):
+        assert OmegaConf.select(small, key) == OmegaConf.select(full, key), key
+    tiny = compose_config(["+method=cril", "preset=paper", "budget.scale=0.00001"])
+    assert tiny.train.epochs == 1 and tiny.generator.steps == 1  # never below one step
+
+
 def test_unknown_method_names_what_exists():
     with pytest.raises(MissingConfigException) as e:
         compose_config(["+method=nope"])

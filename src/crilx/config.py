@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from hydra.core.config_store import ConfigStore
-from omegaconf import MISSING, DictConfig
+from omegaconf import MISSING, DictConfig, OmegaConf
 
 CONF_DIR = Path(__file__).parent / "conf"
 
@@ -72,6 +72,7 @@ class BudgetSchema:
     predictor_width: int = 64
     predictor_rollout_steps: int = 1
     imagine_end: str = "argmax"
+    scale: float = 1.0
 
 
 @dataclass
@@ -263,6 +264,16 @@ def _store_schemas() -> None:
 
 
 _store_schemas()
+
+
+def scaled(budget: float, scale: float) -> int:
+    """A step budget times `budget.scale`, at least 1: the paper preset's budgets shrunk for a CPU check, its
+    widths, batches and data kept (`${scaled:800,${budget.scale}}` in conf/preset/paper.yaml)."""
+    return max(1, int(round(float(budget) * float(scale))))
+
+
+if not OmegaConf.has_resolver("scaled"):
+    OmegaConf.register_new_resolver("scaled", scaled)
 
 
 def compose_config(overrides: list[str] | tuple[str, ...] = ()) -> DictConfig:

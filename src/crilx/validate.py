@@ -63,6 +63,8 @@ def check_settings(cfg: DictConfig) -> None:
         f"budget.{k}" for k in cfg.budget if not isinstance(cfg.budget[k], str)
     ):
         _positive(cfg, key, allow_zero=True)
+    if not cfg.budget.scale > 0:
+        raise ConfigError(f"budget.scale={cfg.budget.scale} is invalid; allowed: a number > 0 (1: the preset's budgets)")
     from crilx.replay.cril import IMAGINATION_ENDS
 
     if cfg.budget.imagine_end not in IMAGINATION_ENDS:

@@ -59,6 +59,8 @@ budget:
                               # fed back (crilx.models.predictor); 1: single transitions, the paper's
   imagine_end: argmax   # where cril's imagined trajectories end: argmax (the paper's: the first frame the policy
                         # says stop on, else the cap) or peak (else where p(stop) peaks; crilx.replay.cril)
+  scale: 1.0            # multiplies the step budgets a preset writes as ${scaled:N,${budget.scale}} (the paper
+                        # preset's epochs, generator and predictor steps), at least 1 step: a CPU check of preset=paper
 
 eval:
   episodes: 10          # closed-loop rollouts per learned task after each intermediate task; 0: none there

@@ -1,5 +1,6 @@
 # @package _global_
-# The paper's scale: 10 tasks, 100 demonstrations each, batch 1024; meant for a GPU.
+# The paper's scale: 10 tasks, 100 demonstrations each, batch 1024; meant for a GPU. budget.scale=0.01 (say)
+# shrinks its policy epochs, generator and predictor steps for a CPU check, keeping data, widths and batches.
 preset:
   name: paper
 task_sequence:
@@ -8,14 +9,14 @@ data:
   train_episodes: 100
   heldout_episodes: 10
 train:
-  epochs: 800           # the paper's 800 epochs at batch 1024 (over the new task's ~5000 frames: ~3900 updates)
+  epochs: ${scaled:800,${budget.scale}}   # the paper's 800 epochs at batch 1024 (over the new task's ~5000 frames: ~3900 updates)
   steps: null
   batch_size: 1024
   curve_every: 1000
 budget:
-  generator_steps: 20000
+  generator_steps: ${scaled:20000,${budget.scale}}
   generator_batch: 64
-  predictor_steps: 20000
+  predictor_steps: ${scaled:20000,${budget.scale}}
   predictor_batch: 256
   video_clip: 16
   gan_width: 64
