@@ -119,6 +119,13 @@ class TaskBias(nn.Module):
             self.is_set[t] = True
 
 
+def seed_task_bias(live: nn.Module, averaged: nn.Module, images: torch.Tensor, tasks: torch.Tensor) -> None:
+    """Set the live generator's bias of each task seen for the first time, and its averaged copy's to the same;
+    a no-op for a generator without a task bias."""
+    if live.task_bias is not None:
+        averaged.task_bias.copy_tasks(live.task_bias, live.task_bias.set_from(images, tasks))
+
+
 def dcgan_init(module: nn.Module) -> None:
     """DCGAN's initialisation (N(0, 0.02) convs, linears and embeddings, N(1, 0.02) norm scales), which its published
     learning rate and betas were tuned for; apply with `model.apply(dcgan_init)`."""

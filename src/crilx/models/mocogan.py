@@ -42,7 +42,7 @@ import torch
 from torch import nn
 
 from crilx.frames import float_to_uint8, frames_to_device, uint8_to_float
-from crilx.models.dcgan import num_bytes
+from crilx.models.dcgan import num_bytes, seed_task_bias
 from crilx.models.mocogan_nets import MIN_CLIP_LEN, ImageCritic, VideoCritic, VideoGenerator
 from crilx.models.registry import TRAJECTORY_GENERATORS
 from crilx.train.fit_loop import FitLoop
@@ -186,10 +186,8 @@ class MoCoGAN:
         if trajs.task.min() < 0 or trajs.task.max() >= self.num_tasks:
             raise ValueError(f"task ids must lie in [0, {self.num_tasks}), got {np.unique(trajs.task).tolist()}")
         bank = EpisodeBank(trajs, self.device)
-        if self.generator.task_bias is not None:
-            frame_task = torch.as_tensor(trajs.frame_task(), device=self.device)
-            fresh = self.generator.task_bias.set_from(bank.frames, frame_task)
-            self.generator_ema.task_bias.copy_tasks(self.generator.task_bias, fresh)
+        seed_task_bias(self.generator, self.generator_ema, bank.frames,
+                       torch.as_tensor(trajs.frame_task(), device=self.device))
         for m in self._modules():
             m.train()
         out = self.loop.run(

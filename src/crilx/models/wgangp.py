@@ -52,6 +52,7 @@ from crilx.models.dcgan import (
     make_generator,
     num_bytes,
     one_hot,
+    seed_task_bias,
     seeded,
 )
 from crilx.models.diffaugment import check_policy, diff_augment
@@ -150,8 +151,7 @@ class WGANGP(Checkpointed):
             progress: bool = False, log: LogFn | None = None) -> dict:
         """`steps` critic updates on frames (N, 64, 64, 3) uint8 with task_ids (N,); see the module docstring."""
         data, tasks = frames_with_tasks(frames, task_ids, self.device)
-        if self.gen.task_bias is not None:
-            self.gen_ema.task_bias.copy_tasks(self.gen.task_bias, self.gen.task_bias.set_from(data, tasks))
+        seed_task_bias(self.gen, self.gen_ema, data, tasks)
         self.gen.train()
         self.critic.train()
         finish = partial(self._recalibrate_ema, tasks, batch_size)
