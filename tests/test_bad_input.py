@@ -31,6 +31,7 @@ BAD = [
     (["+method=cril", "eval.episodes=-2"], "eval.episodes=-2 is invalid"),
     (["+method=cril", "task_sequence.limit=0"], "task_sequence.limit=0 is invalid"),
     (["+method=cril", "budget.generator_steps=-5"], "budget.generator_steps=-5 is invalid"),
+    (["+method=cril", "data.dart_noise=1.5"], "data.dart_noise=1.5 is invalid; allowed: a probability in [0, 1)"),
     (["+method=cril", "budget.scale=0"], "budget.scale=0.0 is invalid; allowed: a number > 0"),
     (["+method=cril", "budget.imagine_end=soon"], "budget.imagine_end=soon is unknown; allowed: argmax, peak"),
     (["+method=cril", "policy.name=resnet"], "unknown policy 'resnet'"),

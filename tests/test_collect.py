@@ -202,3 +202,29 @@ def test_two_processes_collect_once(tmp_path):
     store = DemoStore(tmp_path / "data")
     assert sorted(counts)[0] == 0 and sum(counts) == store.manifest(s)["episodes_attempted"]
     assert digests[0] == digests[1] == hashlib.sha256(bytes(store.load(s).frames)).hexdigest()
+
+
+def test_dart_collection_keeps_the_experts_labels_and_the_executed_moves(tmp_path):
+    """Under noise, some executed moves differ from the expert's decisions; the labels are the decisions, the
+    store keeps both, and a transition model reads the executed moves."""
+    s = DemoSpec("reach-v3", 2, 0, expert_version=REACH, dart_noise=0.3)
+    store = DemoStore(tmp_path)
+    tr = collect([s], store, workers=1, progress=False)["reach-v3"]
+    assert tr.moves is not None and len(tr.moves) == tr.num_frames
+    differ = tr.moves != tr.actions
+    assert 0 < differ.sum() < tr.num_frames
+    assert np.all(tr.moves[differ] != 0) and np.all(tr.actions[tr.episode_ends - 1] == 0)  # stops never perturbed
+    _, _, moved = tr.transitions()
+    assert np.array_equal(moved, tr.moves[np.flatnonzero(~np.isin(np.arange(tr.num_frames), tr.episode_ends - 1))])
+    man = store.manifest(s)
+    assert man["perturbed_moves"] == int(differ.sum()) and "moves.npy" in man["sha256"]
+    again = collect([s], store, workers=1, progress=False)["reach-v3"]  # reused, moves included
+    np.testing.assert_array_equal(again.moves, tr.moves)
+
+
+def test_dart_draws_are_seeded_and_leave_stops_alone():
+    a, b = col.dart_perturbation(0.5, 11), col.dart_perturbation(0.5, 11)
+    draws = [a(3) for _ in range(200)]
+    assert draws == [b(3) for _ in range(200)]
+    assert 40 < sum(d != 3 for d in draws) < 160 and 0 not in draws
+    assert col.dart_perturbation(0.0, 11) is None

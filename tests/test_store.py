@@ -62,11 +62,16 @@ def test_key_changes_with_every_setting():
         dataclasses.replace(base, env=EnvSettings(shadows=True)),
         dataclasses.replace(base, env=EnvSettings(reflections=True)),
         dataclasses.replace(base, env=EnvSettings(frame_size=32)),
+        dataclasses.replace(base, dart_noise=0.2),
     ]
     keys = {v.key() for v in variants}
     assert len(keys) == len(variants) and base.key() not in keys
     assert DemoSpec("reach-v3", 5, 0, EnvSettings(), "2").key() == base.key()  # and only with a setting
     assert DemoSpec.from_dict(base.as_dict()) == base
+    # noise-free specs keep the key they had before dart_noise existed
+    legacy = {k: v for k, v in base.as_dict().items() if k != "dart_noise"}
+    blob = json.dumps({"format": 1, **legacy}, sort_keys=True)
+    assert base.key() == __import__("hashlib").sha256(blob.encode()).hexdigest()[:16]
 
 
 def test_spec_rejects_bad_values():
@@ -76,6 +81,8 @@ def test_spec_rejects_bad_values():
         DemoSpec("reach-v3", 1, 0, source="web")
     with pytest.raises(ValueError, match="at least one"):
         DemoSpec("reach-v3", 0, 0)
+    with pytest.raises(ValueError, match="dart_noise"):
+        DemoSpec("reach-v3", 1, 0, dart_noise=1.0)
 
 
 # -- round trip --------------------------------------------------------------------------------
@@ -212,3 +219,16 @@ def test_show_writes_a_grid(tmp_path):
     first = tr.episode(0)[0][0]
     assert any(np.array_equal(px[y : y + 192 : 3, x : x + 192 : 3], first) for y in range(40) for x in range(20))
     assert strip_indices(8, 4).tolist() == [1, 3, 5, 7] and strip_indices(1, 4).size == 0
+
+
+def test_executed_moves_round_trip_beside_the_labels(tmp_path):
+    store, eps = DemoStore(tmp_path), fake_episodes(3)
+    noisy = [dataclasses.replace(e, moves=np.where(np.arange(e.length) % 2 == 1, 1, e.actions)) for e in eps]
+    store.write(SPEC, noisy, attempted=3)
+    tr = store.load(SPEC)
+    np.testing.assert_array_equal(tr.moves, np.concatenate([e.moves for e in noisy]))
+    np.testing.assert_array_equal(tr.actions, np.concatenate([e.actions for e in eps]))
+    assert "moves.npy" in store.manifest(SPEC)["sha256"]
+    (store.path(SPEC) / "moves.npy").write_bytes(b"x")
+    with pytest.raises(CorruptStoreError, match="moves.npy"):
+        store.load(SPEC)

@@ -29,3 +29,15 @@ def test_bad_shapes_are_refused():
         Trajectories(np.zeros((2, 32, 32, 3), np.uint8), np.zeros(2, np.int64), np.array([2]), np.array([0]))
     with pytest.raises(ValueError, match="episode_ends"):
         Trajectories(np.zeros((2, 64, 64, 3), np.uint8), np.zeros(2, np.int64), np.array([3]), np.array([0]))
+
+
+def test_executed_moves_follow_every_view_and_feed_transitions():
+    frames = np.zeros((5, 64, 64, 3), np.uint8)
+    t = Trajectories(frames, np.array([1, 1, 0, 3, 0]), np.array([3, 5]), np.array([0, 1]),
+                     moves=np.array([2, 1, 0, 4, 0]))
+    assert t.transitions()[2].tolist() == [2, 1, 4]
+    assert t.select([1]).moves.tolist() == [4, 0] and t.with_task(7).moves.tolist() == [2, 1, 0, 4, 0]
+    plain = Trajectories(frames[:2], np.array([5, 0]), np.array([2]), np.array([2]))
+    joined = Trajectories.concat([t, plain])
+    assert joined.moves.tolist() == [2, 1, 0, 4, 0, 5, 0] and plain.executed.tolist() == [5, 0]
+    assert Trajectories.concat([plain, plain]).moves is None

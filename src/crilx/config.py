@@ -44,6 +44,7 @@ class DataSchema:
     heldout_episodes: int = 5
     split_seed: int = 0
     workers: int = 2
+    dart_noise: float = 0.0
     env: EnvSchema = field(default_factory=EnvSchema)
 
 

@@ -101,6 +101,7 @@ def spec_for_task(task: str, cfg: Any) -> DemoSpec:
         seed=int(data.seed),
         env=env_settings_from(data.get("env")),
         expert_version=str(make_expert(task).version),
+        dart_noise=float(data.get("dart_noise", 0.0)),
     )
 
 

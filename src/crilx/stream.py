@@ -79,7 +79,7 @@ class TaskStream:
     def _hand_out(self, task: int, which: int, split: str, phase: str) -> Trajectories:
         ids = self._splits[task][which]
         out = self._demos[task].select(ids)
-        out = Trajectories(out.frames, out.actions, out.episode_ends, np.full(len(ids), task, np.int64))
+        out = out.with_task(task)
         self.ledger.append(Access(self._stage, task, split, phase, out.num_episodes, out.num_frames))
         return out
 

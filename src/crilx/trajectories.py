@@ -18,6 +18,8 @@ class Trajectories:
     episode_ends: (E,) int64, cumulative end index of each episode (exclusive)
     task:         (E,) int64, task index of each episode
     replayed:     True when the data was generated, not recorded
+    moves:        (N,) int64, the move executed at each frame where it may differ from the action (labels
+                  collected under DART noise), else None: the actions were executed
     """
 
     frames: np.ndarray
@@ -25,6 +27,7 @@ class Trajectories:
     episode_ends: np.ndarray
     task: np.ndarray
     replayed: bool = False
+    moves: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         n = len(self.frames)
@@ -32,6 +35,8 @@ class Trajectories:
             raise ValueError(f"frames must be uint8 (N, 64, 64, 3), got {self.frames.dtype} {self.frames.shape}")
         if self.actions.shape != (n,):
             raise ValueError(f"actions must have shape ({n},), got {self.actions.shape}")
+        if self.moves is not None and self.moves.shape != (n,):
+            raise ValueError(f"moves must have shape ({n},), got {self.moves.shape}")
         if self.episode_ends.shape != self.task.shape:
             raise ValueError("episode_ends and task must have one entry per episode")
         if len(self.episode_ends) and (
@@ -67,12 +72,14 @@ class Trajectories:
         if not parts:
             return Trajectories.empty()
         offsets = np.cumsum([0] + [p.num_frames for p in parts[:-1]])
+        moved = any(p.moves is not None for p in parts)
         return Trajectories(
             np.concatenate([p.frames for p in parts]),
             np.concatenate([p.actions for p in parts]),
             np.concatenate([p.episode_ends + o for p, o in zip(parts, offsets)]),
             np.concatenate([p.task for p in parts]),
             replayed=all(p.replayed for p in parts),
+            moves=np.concatenate([p.executed for p in parts]) if moved else None,
         )
 
     # -- views --------------------------------------------------------------
@@ -87,6 +94,16 @@ class Trajectories:
     @property
     def episode_starts(self) -> np.ndarray:
         return np.concatenate([[0], self.episode_ends[:-1]]).astype(np.int64)
+
+    @property
+    def executed(self) -> np.ndarray:
+        """(N,) the move executed at each frame: what a transition model must learn from."""
+        return self.actions if self.moves is None else self.moves
+
+    def with_task(self, task: int) -> Trajectories:
+        """The same episodes, every one of them labelled task `task`."""
+        return Trajectories(self.frames, self.actions, self.episode_ends, np.full(self.num_episodes, task, np.int64),
+                            self.replayed, self.moves)
 
     @property
     def lengths(self) -> np.ndarray:
@@ -113,6 +130,7 @@ class Trajectories:
             np.cumsum(ends - starts).astype(np.int64),
             self.task[ids],
             self.replayed,
+            None if self.moves is None else self.moves[index],
         )
 
     def of_task(self, task: int) -> Trajectories:
@@ -123,14 +141,15 @@ class Trajectories:
         return self.frames[self.episode_starts]
 
     def transitions(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Indices (i, i+1) of consecutive frames inside episodes, and the action between them.
+        """Indices (i, i+1) of consecutive frames inside episodes, and the move executed between them.
 
-        Returns (src index (M,), dst index (M,), action (M,)); the last frame of an episode has no successor.
+        Returns (src index (M,), dst index (M,), move (M,)); the last frame of an episode has no successor.
         """
         last = np.zeros(self.num_frames, bool)
         last[self.episode_ends - 1] = True
         src = np.flatnonzero(~last)
-        return src, src + 1, self.actions[src]
+        return src, src + 1, self.executed[src]
 
     def nbytes(self) -> int:
-        return int(self.frames.nbytes + self.actions.nbytes + self.episode_ends.nbytes + self.task.nbytes)
+        moves = 0 if self.moves is None else self.moves.nbytes
+        return int(self.frames.nbytes + self.actions.nbytes + self.episode_ends.nbytes + self.task.nbytes + moves)

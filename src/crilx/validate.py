@@ -63,6 +63,9 @@ def check_settings(cfg: DictConfig) -> None:
         f"budget.{k}" for k in cfg.budget if not isinstance(cfg.budget[k], str)
     ):
         _positive(cfg, key, allow_zero=True)
+    noise = cfg.data.get("dart_noise", 0.0)
+    if noise is None or not 0.0 <= noise < 1.0:
+        raise ConfigError(f"data.dart_noise={noise} is invalid; allowed: a probability in [0, 1) (0: clean demonstrations)")
     if not cfg.budget.scale > 0:
         raise ConfigError(f"budget.scale={cfg.budget.scale} is invalid; allowed: a number > 0 (1: the preset's budgets)")
     from crilx.replay.cril import IMAGINATION_ENDS

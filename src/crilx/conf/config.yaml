@@ -25,6 +25,8 @@ data:
   heldout_episodes: 5
   split_seed: 0
   workers: 2
+  dart_noise: 0.0       # DART: chance that an expert's move is replaced by a random other move during collection,
+                        # its decision kept as the label (crilx.data.collect); 0: the paper's clean demonstrations
   env:
     settle_steps: 20
     frame_size: 64

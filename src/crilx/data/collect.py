@@ -25,6 +25,7 @@ from crilx.data.seeds import episode_seed
 from crilx.data.store import DemoSpec, DemoStore, StoreError
 from crilx.io import atomic_write
 from crilx.parallel import spawn_context
+from crilx.sim.actions import NUM_ACTIONS
 from crilx.sim.env import DiscreteEnv, EnvSettings
 from crilx.sim.render import ensure_backend
 from crilx.sim.rollout import Episode
@@ -65,6 +66,7 @@ class _Job:
     index: int
     seed: int
     out: str  # where the attempt's .npz goes
+    dart_noise: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -83,17 +85,41 @@ def _attempt(job: _Job) -> _Result:
         raise RuntimeError(
             f"expert for '{job.task}' is version {expert.version}, the spec asks for {job.expert_version}"
         )
-    ep = run_expert(env, expert, job.seed)
+    ep = run_expert(env, expert, job.seed, perturb=dart_perturbation(job.dart_noise, job.seed))
     _save_attempt(Path(job.out), ep)
     return _Result(job.index, ep.success, ep.length)
+
+
+def dart_perturbation(noise: float, seed: int) -> Callable[[int], int] | None:
+    """DART (Laskey et al., 2017): with probability `noise` a move the expert decides is replaced by a random
+    other move, and the expert's decision is kept as the label.
+
+    Why: a policy's own small errors take it to states no clean demonstration visits (the reach gripper a few
+    centimetres off the goal's camera ray), where it has never seen the correction. Under noise the expert is
+    seen correcting from exactly such states. The draws are seeded by the attempt's seed, so which attempts
+    succeed still depends only on the seed. None when `noise` is 0: the expert's moves are executed as decided.
+    """
+    if not noise:
+        return None
+    rng = np.random.default_rng([int(seed) & 0xFFFFFFFF, 0xDA27])
+
+    def perturb(move: int) -> int:
+        if rng.random() >= noise:
+            return move
+        others = [m for m in range(1, NUM_ACTIONS) if m != move]
+        return int(others[rng.integers(len(others))])
+
+    return perturb
 
 
 def _save_attempt(path: Path, ep: Episode) -> None:
     # failed attempts keep no frames: only their outcome matters for a resume
     frames = ep.frames if ep.success else ep.frames[:0]
+    moves = {} if ep.moves is None else {"moves": ep.moves}
     atomic_write(
         path,
-        lambda f: np.savez(f, frames=frames, actions=ep.actions, success=ep.success, seed=ep.seed, length=ep.length),
+        lambda f: np.savez(f, frames=frames, actions=ep.actions, success=ep.success, seed=ep.seed, length=ep.length,
+                           **moves),
     )
 
 
@@ -186,14 +212,15 @@ class _Collection:
             k += 1
         self.running.add(k)
         s = self.spec
-        return _Job(s.task, s.env, s.expert_version, k, self.seed_of(k), str(self.attempt_path(k)))
+        return _Job(s.task, s.env, s.expert_version, k, self.seed_of(k), str(self.attempt_path(k)), s.dart_noise)
 
 
 def _finish(store: DemoStore, c: _Collection, kept: list[int]) -> Trajectories:
     episodes = []
     for k in kept:
         with np.load(c.attempt_path(k)) as z:
-            episodes.append(Episode(z["frames"], z["actions"], True, int(z["seed"])))
+            episodes.append(Episode(z["frames"], z["actions"], True, int(z["seed"]),
+                                    z["moves"] if "moves" in z.files else None))
     store.write(c.spec, episodes, attempted=kept[-1] + 1, extra={"seed_purpose": "demo"})
     shutil.rmtree(c.partial, ignore_errors=True)
     return store.load(c.spec, c.task_id)

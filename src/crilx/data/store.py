@@ -33,6 +33,7 @@ from crilx.trajectories import FRAME_SHAPE, Trajectories
 STORE_FORMAT = 1
 SOURCES = ("metaworld", "imported")
 ARRAYS = ("frames", "actions", "episode_ends", "seeds")
+OPTIONAL_ARRAYS = ("moves",)  # written only when the executed moves differ from the labels (DART collection)
 _TASK_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
 
 
@@ -65,6 +66,7 @@ class DemoSpec:
     env: EnvSettings = field(default_factory=EnvSettings)
     expert_version: str = ""
     source: str = "metaworld"
+    dart_noise: float = 0.0  # chance that a collected move is replaced by a random other move (crilx.data.collect)
 
     def __post_init__(self) -> None:
         check_task_name(self.task)
@@ -72,6 +74,8 @@ class DemoSpec:
             raise ValueError(f"unknown demonstration source '{self.source}'; known: {', '.join(SOURCES)}")
         if self.episodes < 1:
             raise ValueError(f"a demonstration spec needs at least one episode, got {self.episodes}")
+        if not 0.0 <= self.dart_noise < 1.0:
+            raise ValueError(f"dart_noise must lie in [0, 1), got {self.dart_noise}")
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -81,7 +85,10 @@ class DemoSpec:
         return DemoSpec(**{**d, "env": EnvSettings(**d["env"])})
 
     def key(self) -> str:
-        blob = json.dumps({"format": STORE_FORMAT, **self.as_dict()}, sort_keys=True)
+        d = self.as_dict()
+        if not d["dart_noise"]:
+            del d["dart_noise"]  # noise-free specs keep the keys they had before the setting existed
+        blob = json.dumps({"format": STORE_FORMAT, **d}, sort_keys=True)
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
 
@@ -150,7 +157,7 @@ class DemoStore:
         """Check every array against the manifest's sha256; returns the manifest."""
         folder = self.path(spec)
         man = self._read_manifest(folder, spec)
-        for name in ARRAYS:
+        for name in ARRAYS + tuple(n for n in OPTIONAL_ARRAYS if f"{n}.npy" in man["sha256"]):
             f = folder / f"{name}.npy"
             if not f.is_file():
                 raise CorruptStoreError(f"corrupt demonstration store: {f} is missing; delete {folder} to rebuild it")
@@ -168,9 +175,10 @@ class DemoStore:
         frames = np.load(folder / "frames.npy", mmap_mode="r")
         actions = np.load(folder / "actions.npy", mmap_mode="r")
         ends = np.load(folder / "episode_ends.npy")
+        moves = np.load(folder / "moves.npy", mmap_mode="r") if "moves.npy" in man["sha256"] else None
         if len(frames) != man["frames"] or len(ends) != man["episodes"]:
             raise CorruptStoreError(f"corrupt demonstration store: arrays in {folder} disagree with manifest.json")
-        return Trajectories(frames, actions, ends, np.full(len(ends), task_id, np.int64))
+        return Trajectories(frames, actions, ends, np.full(len(ends), task_id, np.int64), moves=moves)
 
     def seeds(self, spec: DemoSpec) -> np.ndarray:
         """(E,) the reset seed of each kept episode (-1 for imported episodes)."""
@@ -218,11 +226,15 @@ class DemoStore:
                 "episode_ends": np.cumsum([e.length for e in episodes]).astype(np.int64),
                 "seeds": np.asarray([e.seed for e in episodes], np.int64),
             }
-            Trajectories(arrays["frames"], arrays["actions"], arrays["episode_ends"], arrays["seeds"])  # validates
+            if any(e.moves is not None for e in episodes):
+                arrays["moves"] = np.concatenate([e.actions if e.moves is None else e.moves for e in episodes]
+                                                 ).astype(np.int64, copy=False)
+            Trajectories(arrays["frames"], arrays["actions"], arrays["episode_ends"], arrays["seeds"],
+                         moves=arrays.get("moves"))  # validates
             for name, arr in arrays.items():
                 _save_npy(tmp / f"{name}.npy", arr)
             man = self._manifest(spec, arrays, attempted, extra or {})
-            man["sha256"] = {f"{n}.npy": _sha256(tmp / f"{n}.npy") for n in ARRAYS}
+            man["sha256"] = {f"{n}.npy": _sha256(tmp / f"{n}.npy") for n in arrays}
             _save_bytes(tmp / "manifest.json", (json.dumps(man, indent=2) + "\n").encode())
             _fsync_dir(tmp)
             self._swap_in(tmp, final)
@@ -274,6 +286,7 @@ class DemoStore:
             "expert_success_rate": None if attempted is None else kept / attempted,
             "lengths": {"min": int(lengths.min()), "mean": float(lengths.mean()), "max": int(lengths.max())},
             "action_counts": np.bincount(arrays["actions"], minlength=NUM_ACTIONS).tolist(),
+            "perturbed_moves": None if "moves" not in arrays else int((arrays["moves"] != arrays["actions"]).sum()),
             "versions": _versions(),
             "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
             **extra,

@@ -39,8 +39,10 @@ def make_expert(task: str) -> Expert:
     return EXPERTS.build(task)
 
 
-def run_expert(env: DiscreteEnv, expert: Expert, seed: int, cap: int | None = None):
-    """One expert episode on the reset drawn from `seed` (capped at the task's step cap)."""
+def run_expert(env: DiscreteEnv, expert: Expert, seed: int, cap: int | None = None, perturb=None):
+    """One expert episode on the reset drawn from `seed` (capped at the task's step cap); `perturb` as in
+    `crilx.sim.rollout.rollout`."""
     from crilx.sim.rollout import rollout
 
-    return rollout(env, expert.act, seed, cap if cap is not None else step_cap(env.task), on_reset=expert.reset)
+    return rollout(env, expert.act, seed, cap if cap is not None else step_cap(env.task), on_reset=expert.reset,
+                   perturb=perturb)

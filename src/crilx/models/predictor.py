@@ -211,7 +211,7 @@ class EncDecPredictor(Checkpointed):
         for t in range(1, min(horizons[-1], int(lengths.max()) - 1) + 1):
             # episodes already past their end keep stepping with a clipped index; their errors are not counted
             prev = np.minimum(starts + t - 1, starts + lengths - 1)
-            actions = torch.as_tensor(trajs.actions[prev], dtype=torch.long, device=self.device)
+            actions = torch.as_tensor(trajs.executed[prev], dtype=torch.long, device=self.device)
             frames = self.step(frames, actions, tasks)
             if t in sums:
                 alive = torch.as_tensor(lengths > t, device=self.device)

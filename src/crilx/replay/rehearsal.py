@@ -31,12 +31,13 @@ class Rehearsal:
 
     def state_dict(self) -> dict[str, Any]:
         b = self.buffer
-        return {"frames": b.frames, "actions": b.actions, "episode_ends": b.episode_ends, "task": b.task}
+        return {"frames": b.frames, "actions": b.actions, "episode_ends": b.episode_ends, "task": b.task,
+                "moves": b.moves}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.buffer = Trajectories(
             np.asarray(state["frames"]), np.asarray(state["actions"]), np.asarray(state["episode_ends"]),
-            np.asarray(state["task"]),
+            np.asarray(state["task"]), moves=None if state.get("moves") is None else np.asarray(state["moves"]),
         )
 
     def memory_bytes(self) -> int:
@@ -45,4 +46,5 @@ class Rehearsal:
 
 def _copy(t: Trajectories) -> Trajectories:
     """Detach from the memory-mapped store: the buffer is the method's own storage."""
-    return Trajectories(np.array(t.frames), t.actions.copy(), t.episode_ends.copy(), t.task.copy())
+    return Trajectories(np.array(t.frames), t.actions.copy(), t.episode_ends.copy(), t.task.copy(),
+                        moves=None if t.moves is None else np.array(t.moves))
