@@ -380,6 +380,10 @@ def test_memory_table_shows_what_each_method_keeps_after_each_task(tmp_path):
     build_report(sweep, out)
     line = next(ln for ln in (out / "memory.md").read_text().splitlines() if ln.startswith("| rehearsal"))
     assert line.split("|")[3:6] == [" 1.0 ", " 2.0 ", " 3.0 "]
+    from crilx.report.build import _memory_series, _used_runs, assemble
+
+    series = dict(_memory_series(_used_runs(assemble(sweep))))
+    assert series["rehearsal"] == [1.0, 2.0, 3.0] and (out / "memory.png").stat().st_size > 0
 
 
 def test_stage_curves_and_mean_matrices_by_hand(report):

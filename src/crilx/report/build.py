@@ -208,6 +208,9 @@ def _write_figures(out: Path, data: ReportData) -> list[Path]:
         if bands:
             fig = figures.stage_curve_figure(bands, data.tasks, metric, refs)
             written += figures.save_figure(fig, out, f"{metric}_by_task")
+    memory = _memory_series(_used_runs(data))
+    if memory:
+        written += figures.save_figure(figures.memory_figure(memory), out, "memory", formats=("png",))
     heatmaps = _mean_matrices(data.selections, "success")
     if heatmaps:
         fig = figures.matrix_heatmaps_figure(heatmaps, "success")
@@ -397,6 +400,20 @@ def _mean_matrices(selections: Mapping[str, Selection], metric: str) -> list[tup
     return panels
 
 
+def _memory_series(by_method: Mapping[str, Sequence[Run]]) -> list[tuple[str, list[float]]]:
+    """Per continual method that keeps anything (finetune keeps nothing), MB kept after each stage, mean over the
+    seeds that reached it."""
+    out = []
+    for method, runs in by_method.items():
+        stages = [r.memory_by_stage for r in runs if r.memory_by_stage and not r.offline]
+        if stages:
+            width = max(len(p) for p in stages)
+            mb = [float(np.mean([p[k] for p in stages if k < len(p)])) / 1e6 for k in range(width)]
+            if any(v > 0 for v in mb):
+                out.append((method, mb))
+    return out
+
+
 def _row_mean(row: Row) -> float | None:
     vals = [v for v in row if v is not None]
     return sum(vals) / len(vals) if vals else None
@@ -568,6 +585,7 @@ def _readme(data: ReportData, written: Sequence[Path]) -> str:
         ("Success after each task", "success_by_task", "png"),
         ("Accuracy after each task", "accuracy_by_task", "png"),
         ("Success matrix S of each method", "success_matrix", "png"),
+        ("Memory each method keeps after each task", "memory", "png"),
         ("Replayed images", "replay", "png"),
         ("Replay fidelity across stages", "fidelity", "png"),
     ):

@@ -300,3 +300,22 @@ def matrix_heatmaps_figure(panels: Sequence[tuple[str, np.ndarray]], metric: str
     if image is not None:
         fig.colorbar(image, ax=axes, shrink=0.6, label=metric)
     return fig
+
+
+def memory_figure(series: Sequence[tuple[str, Sequence[float]]]) -> Figure:
+    """MB each method keeps after each task (mean over seeds), log scale: the paper's storage argument, in which
+    rehearsal grows with every task and a generator's weights stay the same size."""
+    fig = Figure(figsize=(7.0, 4.0), layout="constrained")
+    ax = fig.add_subplot()
+    for method, mb in series:
+        ax.plot(np.arange(1, len(mb) + 1), mb, color=method_colour(method), marker="o", markersize=3,
+                linewidth=1.6, label=method)
+    ax.set_yscale("log")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.set_xlabel("tasks learned")
+    ax.set_ylabel("MB kept between tasks")
+    ax.set_title("Memory each method keeps (mean over seeds)")
+    ax.grid(axis="y", color="0.9", linewidth=0.6)
+    ax.spines[["top", "right"]].set_visible(False)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+    return fig
