@@ -57,7 +57,8 @@ def imagine(
     end: str = "argmax", min_length: int = 1,
 ) -> list[tuple[np.ndarray, np.ndarray]]:
     """Roll out every first frame at once, the policy choosing each move and the predictor imagining the
-    next frame; `end` (a key of IMAGINATION_ENDS) decides where each trajectory ends, its last action STOP.
+    next frame; `end` (a key of IMAGINATION_ENDS) decides where each trajectory ends and whether its last
+    action is STOP.
 
     first: (n, 64, 64, 3) uint8 -> n pairs (frames (T, 64, 64, 3) uint8, actions (T,) int64).
     """
