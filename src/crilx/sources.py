@@ -54,7 +54,7 @@ class MetaWorldSource:
         from crilx.data.collect import collect
         from crilx.data.store import DemoStore
 
-        specs = specs_from_config(cfg)
+        specs = [spec_for_task(str(t), cfg) for t in tasks]  # only the tasks asked for
         store = DemoStore(cfg.data.root)
         out = collect(specs, store, workers=cfg.data.workers, progress=cfg.progress)
         return [out[t] for t in tasks]

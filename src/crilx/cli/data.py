@@ -128,18 +128,19 @@ def cmd_show(args: argparse.Namespace) -> int:
     from crilx.data.show import show
     from crilx.data.store import DemoStore
     from crilx.experts import known_tasks
-    from crilx.sources import spec_for_task
+    from crilx.sources import source_of, spec_for_task
 
     cfg = _compose(args, args.overrides)
     store = DemoStore(cfg.data.root)
-    sequence = [str(t) for t in tasks_of(cfg)] if cfg.task_sequence.get("name") == "metaworld" else []
-    if args.task in sequence or (args.task in known_tasks() and args.task not in store.imported_tasks()):
+    if args.task in [str(t) for t in tasks_of(cfg)]:  # the configured sequence's own source
+        trajs = source_of(cfg).demonstrations(cfg, [args.task])[0]
+    elif args.task in store.imported_tasks():
+        trajs = store.load_imported(args.task)
+    elif args.task in known_tasks():  # a Meta-World task outside the sequence: its expert's demonstrations
         spec = spec_for_task(args.task, cfg)
         trajs = collect([spec], store, workers=int(cfg.data.workers), progress=bool(cfg.get("progress", True)))[
             args.task
         ]
-    elif args.task in store.imported_tasks():
-        trajs = store.load_imported(args.task)
     else:
         raise _unknown_task(args.task, store)
     out = Path(args.out) if args.out else Path(f"{args.task}-demos.png")
