@@ -78,6 +78,12 @@ def test_budget_scale_shrinks_the_paper_steps_and_keeps_its_widths_and_data():
     assert tiny.train.epochs == 1 and tiny.generator.steps == 1  # never below one step
 
 
+def test_imagination_ends_on_the_stop_peak_in_quick_and_smoke_and_on_argmax_in_the_paper_preset():
+    ends = {p: compose_config(["+method=cril", f"preset={p}"]).replay.imagine_end
+            for p in ("smoke", "quick", "ten", "paper")}
+    assert ends == {"smoke": "peak", "quick": "peak", "ten": "argmax", "paper": "argmax"}
+
+
 def test_unknown_method_names_what_exists():
     with pytest.raises(MissingConfigException) as e:
         compose_config(["+method=nope"])

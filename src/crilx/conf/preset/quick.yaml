@@ -26,6 +26,7 @@ budget:
   gan_task_bias: true   # 200 critic steps draw noise without it (experiments/replay/README.md)
   predictor_width: 32
   predictor_rollout_steps: 4   # 20-step open-loop error below copying (experiments/replay/README.md)
+  imagine_end: peak   # imagined trajectories end where p(stop) peaks (experiments/replay/README.md)
 eval:
   episodes: 10          # after tasks 1 and 2
   final_episodes: 30    # after the last task: the headline figures

@@ -22,6 +22,7 @@ budget:
   gan_task_bias: true
   predictor_width: 16
   predictor_rollout_steps: 4
+  imagine_end: peak   # imagined trajectories end where p(stop) peaks (experiments/replay/README.md)
 eval:
   episodes: 1
   final_episodes: 1

@@ -25,6 +25,7 @@ budget:
   gan_task_bias: true
   predictor_width: 32
   predictor_rollout_steps: 4   # 20-step open-loop error below copying (experiments/replay/README.md)
+  imagine_end: argmax # the rule of the sweep recorded in experiments/ten (commit c5f35e6); quick and smoke: peak
 eval:
   episodes: 5           # after tasks 1-9
   final_episodes: 30    # after the last task
