@@ -189,6 +189,10 @@ def test_fewer_seeds_and_partial_only_methods_are_reported(tmp_path):
     tdgr = next(r for r in data.table1["accuracy"].rows if r.name == "tdgr")
     assert tdgr.mark == "†"
     assert tdgr.cells[3].mean == pytest.approx(0.65)  # final average over the two tasks it learned
+    build_report(tmp_path, tmp_path / "out")
+    headline = (tmp_path / "out" / "headline.md").read_text()
+    assert "| tdgr† | 1 |" in headline and "tdgr after task 2 of 3" in headline
+    assert "| cril | 2 |" in headline  # complete runs carry no mark
 
 
 def test_without_success_there_is_no_success_table(tmp_path):

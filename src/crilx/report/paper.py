@@ -39,7 +39,8 @@ def comparison_table(runs_by_method: Mapping[str, Sequence[Run]]) -> str:
         "| method | paper: accuracy | crilx: accuracy | crilx minus paper | crilx: success | seeds |",
         "| --- | ---: | ---: | ---: | ---: | ---: |",
     ]
-    for method, runs in runs_by_method.items():
+    for method, every in runs_by_method.items():
+        runs = [r for r in every if r.complete]  # after the tenth task only; a partial run is not yet comparable
         paper = PAPER_FINAL_ACCURACY.get(method)
         acc = tables.stat(metrics.final_average(r.accuracy) for r in runs if r.accuracy)
         suc = tables.stat(metrics.final_average(r.success) for r in runs if r.success)
@@ -51,6 +52,6 @@ def comparison_table(runs_by_method: Mapping[str, Sequence[Run]]) -> str:
         "Paper: the accuracy on all learned tasks after the tenth task, read off its simulation forgetting curve "
         "(mean of 5 seeds; it reports no success rates as numbers, and no cril_vae or offline model). crilx: the "
         "final average of the last row of R (held-out accuracy) and of S (closed-loop success), mean ± std over "
-        "seeds.",
+        "the complete runs (seeds: how many); '—' where no run has finished the ten tasks yet.",
     ]
     return "\n".join(lines) + "\n"

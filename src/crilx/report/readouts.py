@@ -75,10 +75,14 @@ def headline(runs_by_method: Mapping[str, Sequence[Run]]) -> str:
         "accuracy × rehearsal [95% CI] |",
         "| --- | ---: | ---: | ---: | ---: | ---: |",
     ]
+    partial = []
     for method, runs in runs_by_method.items():
         s = [final_average(r, "success") for r in runs]
         a = [final_average(r, "accuracy") for r in runs]
-        lines.append(f"| {method} | {len(runs)} | {_over_seeds(s)} | {_ratio(s, ref_s) if ref else '—'} | "
+        if not all(r.complete for r in runs):
+            partial.append(f"{method} after task {min(r.rows for r in runs)} of {len(runs[0].tasks)}")
+        mark = "†" if not all(r.complete for r in runs) else ""
+        lines.append(f"| {method}{mark} | {len(runs)} | {_over_seeds(s)} | {_ratio(s, ref_s) if ref else '—'} | "
                      f"{tables.format_stat(tables.stat(a))} | {_ratio(a, ref_a) if ref else '—'} |")
     notes = [
         "",
@@ -88,6 +92,9 @@ def headline(runs_by_method: Mapping[str, Sequence[Run]]) -> str:
         "Ratios: mean over seeds against rehearsal's, with a 95% interval from resampling seeds; "
         f"'—' where rehearsal's figure is below {MIN_IDEAL} (a ratio over a figure near zero is noise).",
     ]
+    if partial:
+        notes.append(f"† partial runs, read at their last row, not after the last task ({'; '.join(partial)}): "
+                     "not comparable with the complete rows yet.")
     return "\n".join(lines + notes) + "\n"
 
 
