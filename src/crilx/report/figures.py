@@ -114,23 +114,9 @@ def forgetting_curve_figure(
             fontsize=8,
             color="0.35",
         )
-    for band in bands:
-        colour = method_colour(band.method)
-        label = f"{band.label} (n={band.seeds})"
-        ax.plot(band.steps, band.mean, color=colour, linewidth=1.6, label=label)
-        if np.any(band.std > 0):
-            lo, hi = np.clip(band.mean - band.std, 0, 1), np.clip(band.mean + band.std, 0, 1)
-            ax.fill_between(band.steps, lo, hi, color=colour, alpha=0.18, linewidth=0)
-    for ref in references:
-        ax.axhline(ref.value, color=ref.colour, linestyle="--", linewidth=1.0, label=ref.label)
-    ax.set_ylim(0.0, 1.08)
+    _draw_bands(ax, bands, references)
     ax.set_xlim(left=min([0, *boundaries]))
-    ax.set_xlabel("training step")
-    ax.set_ylabel("held-out accuracy on all learned tasks")
-    ax.set_title("Forgetting curve (mean ± std over seeds)")
-    ax.grid(axis="y", color="0.9", linewidth=0.6)
-    ax.spines[["top", "right"]].set_visible(False)
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+    _style(ax, "training step", "held-out accuracy on all learned tasks", "Forgetting curve (mean ± std over seeds)")
     if task_names:
         key = ", ".join(f"T({i + 1}) {name}" for i, name in enumerate(task_names))
         ax.text(
@@ -138,6 +124,30 @@ def forgetting_curve_figure(
             transform=ax.transAxes, fontsize=7, color="0.35", va="top",
         )  # fmt: skip
     return fig
+
+
+def _style(ax, xlabel: str, ylabel: str, title: str) -> None:
+    """The look every line figure shares: labels, a light y grid, no top or right spine, the legend outside."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(axis="y", color="0.9", linewidth=0.6)
+    ax.spines[["top", "right"]].set_visible(False)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+
+
+def _draw_bands(ax, bands: Sequence[CurveBand], references: Sequence[Reference], marker: str | None = None) -> None:
+    """Each method's mean with a ±std band clipped to [0, 1], and the references as dashed lines, on a 0-1 axis."""
+    for band in bands:
+        colour = method_colour(band.method)
+        ax.plot(band.steps, band.mean, color=colour, linewidth=1.6, marker=marker, markersize=3,
+                label=f"{band.label} (n={band.seeds})")
+        if np.any(band.std > 0):
+            lo, hi = np.clip(band.mean - band.std, 0, 1), np.clip(band.mean + band.std, 0, 1)
+            ax.fill_between(band.steps, lo, hi, color=colour, alpha=0.18, linewidth=0)
+    for ref in references:
+        ax.axhline(ref.value, color=ref.colour, linestyle="--", linewidth=1.0, label=ref.label)
+    ax.set_ylim(0.0, 1.08)
 
 
 def success_bars_figure(
@@ -249,23 +259,9 @@ def stage_curve_figure(bands: Sequence[CurveBand], task_names: Sequence[str], yl
     ends, the only points where closed-loop success is measured."""
     fig = Figure(figsize=(8.0, 4.4), layout="constrained")
     ax = fig.add_subplot()
-    for band in bands:
-        colour = method_colour(band.method)
-        ax.plot(band.steps, band.mean, color=colour, linewidth=1.6, marker="o", markersize=3,
-                label=f"{band.label} (n={band.seeds})")
-        if np.any(band.std > 0):
-            lo, hi = np.clip(band.mean - band.std, 0, 1), np.clip(band.mean + band.std, 0, 1)
-            ax.fill_between(band.steps, lo, hi, color=colour, alpha=0.18, linewidth=0)
-    for ref in references:
-        ax.axhline(ref.value, color=ref.colour, linestyle="--", linewidth=1.0, label=ref.label)
-    ax.set_ylim(0.0, 1.08)
+    _draw_bands(ax, bands, references, marker="o")
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
-    ax.set_xlabel("tasks learned")
-    ax.set_ylabel(f"{ylabel} on all learned tasks")
-    ax.set_title(f"{ylabel.capitalize()} after each task (mean ± std over seeds)")
-    ax.grid(axis="y", color="0.9", linewidth=0.6)
-    ax.spines[["top", "right"]].set_visible(False)
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+    _style(ax, "tasks learned", f"{ylabel} on all learned tasks", f"{ylabel.capitalize()} after each task (mean ± std over seeds)")
     if task_names:
         key = ", ".join(f"T({i + 1}) {name}" for i, name in enumerate(task_names))
         ax.text(0.0, -0.16, "\n".join(textwrap.wrap(key, 110)), transform=ax.transAxes, fontsize=7,
@@ -312,10 +308,5 @@ def memory_figure(series: Sequence[tuple[str, Sequence[float]]]) -> Figure:
                 linewidth=1.6, label=method)
     ax.set_yscale("log")
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
-    ax.set_xlabel("tasks learned")
-    ax.set_ylabel("MB kept between tasks")
-    ax.set_title("Memory each method keeps (mean over seeds)")
-    ax.grid(axis="y", color="0.9", linewidth=0.6)
-    ax.spines[["top", "right"]].set_visible(False)
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+    _style(ax, "tasks learned", "MB kept between tasks", "Memory each method keeps (mean over seeds)")
     return fig
