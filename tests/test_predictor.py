@@ -43,11 +43,6 @@ def _moving_square(episodes: int, length: int, seed: int) -> Trajectories:
     return Trajectories.from_episodes(eps, [i % 2 for i in range(episodes)])
 
 
-def _transitions(trajs: Trajectories):
-    src, dst, actions = trajs.transitions()
-    return trajs.frames[src], actions, trajs.frames[dst], trajs.frame_task()[src]
-
-
 def test_registered():
     assert "encdec" in PREDICTORS.names()
 
@@ -55,7 +50,7 @@ def test_registered():
 def test_fit_step_and_open_loop_shapes():
     pred = _build()
     trajs = _moving_square(4, 8, seed=0)
-    summary = pred.fit(*_transitions(trajs), steps=3, batch_size=8)
+    summary = pred.fit(trajs, steps=3, batch_size=8)
     assert np.isfinite(summary["mse"]) and summary["samples_per_s"] > 0
     x = to_tensor(trajs.frames[:5], CPU)
     out = pred.step(x, torch.arange(5) % 7, torch.zeros(5, dtype=torch.long))
@@ -78,35 +73,53 @@ def test_untrained_predictor_copies_its_input():
 def test_learns_the_moving_square():
     train, held_out = _moving_square(24, 12, seed=2), _moving_square(6, 12, seed=3)
     pred = _build(lr=2e-3)
-    pred.fit(*_transitions(train), steps=120, batch_size=16)
+    pred.fit(train, steps=120, batch_size=16)
     err = pred.open_loop_error(held_out, horizons=(1,))
     assert err["mse@1"] < 0.65 * err["copy_mse@1"], err
 
 
 def test_state_dict_resumes_exactly():
-    data = _transitions(_moving_square(4, 8, seed=0))
+    data = _moving_square(4, 8, seed=0)
     straight = _build()
-    straight.fit(*data, steps=4, batch_size=8)
-    expected = straight.fit(*data, steps=4, batch_size=8)
+    straight.fit(data, steps=4, batch_size=8)
+    expected = straight.fit(data, steps=4, batch_size=8)
     first = _build()
-    first.fit(*data, steps=4, batch_size=8)
+    first.fit(data, steps=4, batch_size=8)
     resumed = _build(seed=9)
     resumed.load_state_dict(copy.deepcopy(first.state_dict()))
-    got = resumed.fit(*data, steps=4, batch_size=8)
+    got = resumed.fit(data, steps=4, batch_size=8)
     assert got["mse"] == expected["mse"]
-    assert _build().fit(*data, steps=4, batch_size=8)["mse"] != _build(seed=1).fit(*data, steps=4, batch_size=8)["mse"]
+    assert _build().fit(data, steps=4, batch_size=8)["mse"] != _build(seed=1).fit(data, steps=4, batch_size=8)["mse"]
 
 
-def test_rejects_mismatched_lengths():
-    src, actions, dst, tasks = _transitions(_moving_square(2, 5, seed=0))
-    with pytest.raises(ValueError):
-        _build().fit(src, actions[:-1], dst, tasks, steps=1, batch_size=4)
+def test_rejects_data_without_transitions():
+    single_frames = Trajectories.from_episodes([(np.zeros((1, 64, 64, 3), np.uint8), np.zeros(1))] * 2, 0)
+    with pytest.raises(ValueError, match="at least one transition"):
+        _build().fit(single_frames, steps=1, batch_size=4)
+
+
+def test_fit_reads_each_stored_frame_once_and_gathers_batches_by_index():
+    """Fitting copies no frame: a replay's frames are held once however many transitions point into them."""
+    trajs = _moving_square(3, 6, seed=4)
+    pred = _build()
+    seen = []
+    real_step = pred._train_step
+
+    def spy(data, starts, batch_size, step):
+        seen.append(data)
+        return real_step(data, starts, batch_size, step)
+
+    pred._train_step = spy
+    pred.fit(trajs, steps=2, batch_size=4)
+    data = seen[0]
+    assert data.frames.data_ptr() == torch.from_numpy(trajs.frames).data_ptr()  # the stored array, not a copy
+    assert len(data.src) == 3 * 5 and torch.equal(data.frames[data.src + 1][0], torch.from_numpy(trajs.frames[1]))
 
 
 def test_input_noise_is_seen_in_training_only():
-    data = _transitions(_moving_square(4, 8, seed=0))
+    data = _moving_square(4, 8, seed=0)
     clean, noisy = _build(), _build(input_noise=0.3)
-    a, b = clean.fit(*data, steps=3, batch_size=8), noisy.fit(*data, steps=3, batch_size=8)
+    a, b = clean.fit(data, steps=3, batch_size=8), noisy.fit(data, steps=3, batch_size=8)
     assert np.isfinite(b["mse"]) and a["mse"] != b["mse"]  # the noisy inputs are what it learned from
     frames = torch.zeros(2, 3, 64, 64)
     step = noisy.step(frames, torch.ones(2, dtype=torch.long), torch.zeros(2, dtype=torch.long))
@@ -115,17 +128,17 @@ def test_input_noise_is_seen_in_training_only():
 
 def test_rollout_steps_trains_on_chained_runs_only():
     trajs = _moving_square(4, 8, seed=0)
-    s, d, a = trajs.transitions()
-    data = (trajs.frames[s], a, trajs.frames[d], trajs.frame_task()[s])
+    s, d, _ = trajs.transitions()
     chained = np.r_[s[1:] == d[:-1], False]
     pred = _build(rollout_steps=3)
-    starts = pred._sequence_starts(len(s), chained).numpy()
+    starts = pred._sequence_starts(chained).numpy()
     for j in starts:  # every run of 3 stays inside one episode
         assert chained[j] and chained[j + 1]
     assert len(starts) == 4 * (7 - 2)  # 7 transitions an episode, runs of 3 start at 5 of them
-    out = pred.fit(*data, steps=3, batch_size=8, chained=chained)
+    out = pred.fit(trajs, steps=3, batch_size=8)
     assert np.isfinite(out["mse"])
-    with pytest.raises(ValueError, match="needs `chained`"):
-        pred.fit(*data, steps=1, batch_size=8)
+    short = _moving_square(4, 3, seed=0)  # 2 transitions an episode: no run of 3
+    with pytest.raises(ValueError, match="no run of 3"):
+        pred.fit(short, steps=1, batch_size=8)
     with pytest.raises(ValueError, match="at least 1"):
         _build(rollout_steps=0)

@@ -14,8 +14,8 @@ def load(task):
 eps = load("reach-v3")
 train = Trajectories.from_episodes(eps[:20], 0); held = Trajectories.from_episodes(eps[20:], 0)
 p = PREDICTORS.build("encdec", num_tasks=3, device="cpu", seed=7, num_actions=7, base_channels=32, code_dim=64, embed_dim=64, residual=True, lr=lr, **extra)
-src, dst, act = train.transitions(); done = 0; t0 = time.time()
+done = 0; t0 = time.time()
 for s in steps:
-    r = p.fit(train.frames[src], act, train.frames[dst], train.frame_task()[src], s - done, 32, chained=np.r_[src[1:] == dst[:-1], False]); done = s
+    r = p.fit(train, s - done, 32); done = s
     e = p.open_loop_error(held)
     print(f"lr {lr} {extra} steps {s} ({time.time()-t0:.0f}s) train mse {r['mse']:.4f} copy {r['copy_mse']:.4f} | open-loop mse@1 {e['mse@1']:.5f} @5 {e['mse@5']:.5f} @20 {e['mse@20']:.5f} copy@20 {e['copy_mse@20']:.5f}", flush=True)

@@ -184,11 +184,9 @@ def bench_predictor(steps: int, batch: int, device: torch.device, width: int) ->
     from crilx.models.registry import PREDICTORS
 
     data = _fake(2000)
-    src, dst, act = data.transitions()
-    tasks = data.frame_task()[src]
     pred = PREDICTORS.build("encdec", num_tasks=2, num_actions=7, device=device, seed=0, base_channels=width)
-    pred.fit(data.frames[src], act, data.frames[dst], tasks, 2, batch)
-    pipeline = _rate(steps * batch, lambda: pred.fit(data.frames[src], act, data.frames[dst], tasks, steps, batch))
+    pred.fit(data, 2, batch)
+    pipeline = _rate(steps * batch, lambda: pred.fit(data, steps, batch))
     x = torch.rand(batch, 3, 64, 64, device=device) * 2 - 1
     a = torch.randint(0, 7, (batch,), device=device)
     t = torch.randint(0, 2, (batch,), device=device)

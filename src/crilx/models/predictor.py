@@ -29,6 +29,7 @@ learns several times slower here.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 from functools import partial
 
 import numpy as np
@@ -42,6 +43,17 @@ from crilx.train.fit_loop import FitLoop
 from crilx.train.guard import DivergenceGuard
 from crilx.train.state import Checkpointed
 from crilx.trajectories import Trajectories
+
+
+@dataclass(frozen=True)
+class _Transitions:
+    """A fit's data on the device: the stored frames once, and per transition (M,) its input frame's index
+    (the target is the next frame), the move executed and the task."""
+
+    frames: torch.Tensor
+    src: torch.Tensor
+    actions: torch.Tensor
+    tasks: torch.Tensor
 
 
 class EncoderDecoder(nn.Module):
@@ -107,35 +119,40 @@ class EncDecPredictor(Checkpointed):
         self.loop = FitLoop(self.guard, log_every)
 
     # -- training --------------------------------------------------------------
-    def fit(self, src: np.ndarray, actions: np.ndarray, dst: np.ndarray, task_ids: np.ndarray, steps: int,
-            batch_size: int, progress: bool = False, log: LogFn | None = None,
-            chained: np.ndarray | None = None) -> dict:
-        """`steps` updates on transitions: src/dst (M, 64, 64, 3) uint8, actions (M,), task_ids (M,).
+    def fit(self, trajs: Trajectories, steps: int, batch_size: int, progress: bool = False,
+            log: LogFn | None = None) -> dict:
+        """`steps` updates on the consecutive-frame transitions inside the episodes of `trajs` (the move
+        executed between them, the episode's task).
 
-        `chained` (M,) bool says which transitions continue into the next one (its dst is the next one's
-        src); with `rollout_steps` K > 1 training needs it, and learns from runs of K chained transitions.
-        The summary's `mse` is on [-1, 1] pixels (the training loss); `copy_mse` is what
-        copying the input would score on the same batches, for scale.
+        The frames go to the device once, as stored; each batch gathers its inputs and targets from them by
+        index. A replay of many imagined episodes would otherwise be copied twice more (every source and every
+        target frame), and that copy grew with every task replayed. With `rollout_steps` K > 1 training learns
+        from runs of K transitions of one episode. The summary's `mse` is on [-1, 1] pixels (the training
+        loss); `copy_mse` is what copying the input would score on the same batches, for scale.
         """
-        x_all, y_all = frames_to_device(src, self.device), frames_to_device(dst, self.device)
-        a_all = torch.as_tensor(np.asarray(actions), dtype=torch.long, device=self.device)
-        t_all = torch.as_tensor(np.asarray(task_ids), dtype=torch.long, device=self.device)
-        if not (len(x_all) == len(y_all) == len(a_all) == len(t_all)) or not len(x_all):
-            raise ValueError("src, actions, dst and task_ids must have the same, non-zero length")
-        starts = self._sequence_starts(len(x_all), chained)
+        src, _, actions = trajs.transitions()
+        if not len(src):
+            raise ValueError("the predictor needs at least one transition (an episode of two frames or more)")
+        frames = frames_to_device(trajs.frames, self.device)
+        data = _Transitions(
+            frames,
+            torch.as_tensor(src, dtype=torch.long, device=self.device),
+            torch.as_tensor(actions, dtype=torch.long, device=self.device),
+            torch.as_tensor(trajs.frame_task()[src], dtype=torch.long, device=self.device),
+        )
+        starts = self._sequence_starts(np.r_[src[1:] == src[:-1] + 1, False])
         self.net.train()
-        step = partial(self._train_step, x_all, a_all, y_all, t_all, starts, batch_size)
+        step = partial(self._train_step, data, starts, batch_size)
         return self.loop.run(step, steps, batch_size, progress=progress, log=log)
 
-    def _sequence_starts(self, m: int, chained: np.ndarray | None) -> torch.Tensor | None:
-        """Transitions that start a run of `rollout_steps` chained ones (None: single transitions)."""
+    def _sequence_starts(self, chained: np.ndarray) -> torch.Tensor | None:
+        """Transitions that start a run of `rollout_steps` chained ones (None: single transitions);
+        `chained` (M,) says which transitions continue into the next one (its target is the next's input)."""
         k = self.rollout_steps
         if k == 1:
             return None
-        if chained is None or len(chained) != m:
-            raise ValueError(f"rollout_steps={k} needs `chained`, one flag per transition ({m})")
         c = np.asarray(chained, bool)
-        ok = np.ones(max(m - k + 1, 0), bool)
+        ok = np.ones(max(len(c) - k + 1, 0), bool)
         for i in range(k - 1):
             ok &= c[i : i + len(ok)]
         if not ok.any():
@@ -143,8 +160,7 @@ class EncDecPredictor(Checkpointed):
         return torch.as_tensor(np.flatnonzero(ok), device=self.device)
 
     def _train_step(
-        self, x_all: torch.Tensor, a_all: torch.Tensor, y_all: torch.Tensor, t_all: torch.Tensor,
-        starts: torch.Tensor | None, batch_size: int, step: int,
+        self, data: _Transitions, starts: torch.Tensor | None, batch_size: int, step: int,
     ) -> dict[str, torch.Tensor] | None:
         """One MSE update; None when the guard rolled back.
 
@@ -153,18 +169,18 @@ class EncDecPredictor(Checkpointed):
         """
         k = self.rollout_steps
         if starts is None:
-            idx = torch.randint(len(x_all), (batch_size,), generator=self.rng, device=self.device)
+            idx = torch.randint(len(data.src), (batch_size,), generator=self.rng, device=self.device)
         else:
             pick = torch.randint(len(starts), (max(1, batch_size // k),), generator=self.rng, device=self.device)
             idx = starts[pick]
-        x = uint8_to_float(x_all[idx])
+        x = uint8_to_float(data.frames[data.src[idx]])
         seen = x
         if self.input_noise > 0:
             seen = x + self.input_noise * torch.randn(x.shape, generator=self.rng, device=self.device)
-        targets = [uint8_to_float(y_all[idx + i]) for i in range(k)]
+        targets = [uint8_to_float(data.frames[data.src[idx + i] + 1]) for i in range(k)]
         loss = x.new_zeros(())
         for i, y in enumerate(targets):
-            seen = self.net(seen, a_all[idx + i], t_all[idx + i])
+            seen = self.net(seen, data.actions[idx + i], data.tasks[idx + i])
             loss = loss + (seen - y).pow(2).mean() / k
         if not self.loop.update(loss, self.opt):
             return None

@@ -80,20 +80,10 @@ class TrajectoryGenerator(Kept, Protocol):
 class NextFramePredictor(Kept, Protocol):
     """An action- and task-conditioned model of the next frame."""
 
-    def fit(
-        self,
-        src: np.ndarray,
-        actions: np.ndarray,
-        dst: np.ndarray,
-        task_ids: np.ndarray,
-        steps: int,
-        batch_size: int,
-        progress: bool = False,
-        log: LogFn | None = None,
-        chained: np.ndarray | None = None,
-    ) -> dict:
-        """src/dst (M, 64, 64, 3) uint8 consecutive frames, actions (M,), task_ids (M,); `chained` (M,) bool:
-        which transitions continue into the next one (for predictors trained on multi-step rollouts)."""
+    def fit(self, trajs: Trajectories, steps: int, batch_size: int, progress: bool = False,
+            log: LogFn | None = None) -> dict:
+        """Learn from the transitions between consecutive frames of each episode (the move executed between
+        them, the episode's task); a predictor trained on multi-step rollouts chains them within an episode."""
         ...
 
     def step(self, frames: torch.Tensor, actions: torch.Tensor, task_ids: torch.Tensor) -> torch.Tensor:

@@ -138,11 +138,8 @@ class CRIL:
         mixed = Trajectories.concat([real, replay])
         g = self.generator.fit(mixed.first_frames(), mixed.task, self.gen_budget.steps, self.gen_budget.batch_size,
                                progress=ctx.progress, log=ctx.log)
-        src, dst, actions = mixed.transitions()
-        tasks = mixed.frame_task()[src]
-        chained = np.r_[src[1:] == dst[:-1], False]
-        p = self.predictor.fit(mixed.frames[src], actions, mixed.frames[dst], tasks, self.pred_budget.steps,
-                               self.pred_budget.batch_size, progress=ctx.progress, log=ctx.log, chained=chained)
+        p = self.predictor.fit(mixed, self.pred_budget.steps, self.pred_budget.batch_size, progress=ctx.progress,
+                               log=ctx.log)
         if ctx.heldout is not None:
             errors = {ctx.task_names[t]: self.predictor.open_loop_error(ctx.heldout(t)) for t in ctx.tasks}
             save_json(ctx.diag_dir, "predictor_open_loop.json", errors)
