@@ -172,6 +172,7 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
                 progress=parts.progress, desc=f"policy {_label(parts, stage)}",
             )
         stage_t["policy_train"] -= stage_t.get("eval_curve", 0.0)  # the curve's evaluations are counted apart
+        del mixed  # a copy of every frame the stage trained on: freed before the strategy builds its own
         state.global_step += steps
         with clock("replay_update"):
             models = parts.strategy.after_task(ctx, real, replay) or {}
@@ -195,7 +196,7 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
         parts.logger.log({"event": "stage_done", "stage": stage.index, "accuracy": row, "success": srow,
                           "policy_loss": fit["final_loss"], **{f"time_{k}": v for k, v in stage_t.items()}})
         on_stage_done(state)
-        del real, replay, mixed
+        del real, replay
     return state
 
 
