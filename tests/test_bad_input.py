@@ -34,6 +34,7 @@ BAD = [
     (["+method=cril", "data.dart_noise=1.5"], "data.dart_noise=1.5 is invalid; allowed: a probability in [0, 1)"),
     (["+method=cril", "budget.scale=0"], "budget.scale=0.0 is invalid; allowed: a number > 0"),
     (["+method=cril", "budget.imagine_end=soon"], "budget.imagine_end=soon is unknown; allowed: argmax, peak"),
+    (["+method=dgr", "budget.replay_steps_per=epoch"], "budget.replay_steps_per=epoch is unknown; allowed: stage, task"),
     (["+method=cril", "policy.name=resnet"], "unknown policy 'resnet'"),
     (["+method=cril", "data.env.msaa_samples=-1"], "data.env.msaa_samples=-1 is invalid"),
     (["+method=cril", "data.env.settle_steps=-3"], "data.env.settle_steps=-3 is invalid"),

@@ -63,6 +63,21 @@ def test_generative_methods_get_equal_budgets_and_replay_equal_frames(tmp_path):
     assert 0.5 < ratio < 2.0, (stage, tdgr)
 
 
+def test_replay_steps_per_task_grow_with_the_tasks_held_and_are_recorded(tmp_path):
+    """budget.replay_steps_per=task: the fit after task k makes k x the steps, for the generator and the predictor
+    alike, and every stage's record says what it spent; the default keeps one figure a stage."""
+    three = ["task_sequence.limit=3", "budget.generator_steps=2", "budget.predictor_steps=2"]
+    grown = run_tiny(tmp_path / "task", "cril", *FAST, *three, "budget.replay_steps_per=task")
+    fixed = run_tiny(tmp_path / "stage", "cril", *FAST, *three)
+    for out, want in ((grown, [2, 4]), (fixed, [2, 2])):
+        stages = out["spent"]["stages"]
+        for part in ("generator", "predictor"):
+            assert [st["models"][part]["updates"] for st in stages[:2]] == want, (part, stages)
+        assert "generator" not in stages[2]["models"]  # nothing is fitted after the last task
+    assert grown["spent"]["models"]["generator"]["updates"] == 6
+    assert grown["config"]["budget"]["replay_steps_per"] == "task"
+
+
 def test_a_video_generator_that_scores_fewer_frames_is_seen_to_spend_less(tmp_path):
     """spent is measured, not copied from the config: at 8 frames a step and clips of 13, MoCoGAN scores one
     clip (13 frames) a step, and results.json says so."""

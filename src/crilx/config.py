@@ -74,6 +74,7 @@ class BudgetSchema:
     predictor_rollout_steps: int = 1
     imagine_end: str = "argmax"
     scale: float = 1.0
+    replay_steps_per: str = "stage"
 
 
 @dataclass

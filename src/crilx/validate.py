@@ -69,6 +69,11 @@ def check_settings(cfg: DictConfig) -> None:
     if not cfg.budget.scale > 0:
         raise ConfigError(f"budget.scale={cfg.budget.scale} is invalid; allowed: a number > 0 (1: the preset's budgets)")
     from crilx.replay.cril import IMAGINATION_ENDS
+    from crilx.replay.generative import STEP_RULES
+
+    if cfg.budget.replay_steps_per not in STEP_RULES:
+        raise ConfigError(f"budget.replay_steps_per={cfg.budget.replay_steps_per} is unknown; allowed: "
+                          f"{', '.join(STEP_RULES)}")
 
     if cfg.budget.imagine_end not in IMAGINATION_ENDS:
         raise ConfigError(f"budget.imagine_end={cfg.budget.imagine_end} is unknown; allowed: "

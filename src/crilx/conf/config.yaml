@@ -61,6 +61,9 @@ budget:
                               # fed back (crilx.models.predictor); 1: single transitions, the paper's
   imagine_end: argmax   # where cril's imagined trajectories end: argmax (the paper's: the first frame the policy
                         # says stop on, else the cap) or peak (else where p(stop) peaks; crilx.replay.cril)
+  replay_steps_per: stage  # generator and predictor steps are a stage's (the paper's), or each task's that the
+                           # models hold after the stage (task: k x the steps once they must draw k tasks;
+                           # crilx.replay.generative.STEP_RULES)
   scale: 1.0            # multiplies the step budgets a preset writes as ${scaled:N,${budget.scale}} (the paper
                         # preset's epochs, generator and predictor steps), at least 1 step: a CPU check of preset=paper
 

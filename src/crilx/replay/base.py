@@ -50,6 +50,11 @@ class StageContext:
     log: Callable[[dict], None] = field(default=lambda d: None)
     heldout: Callable[[int], Trajectories] | None = None  # held-out real data of a task in `tasks` (diagnostics only)
 
+    @property
+    def held(self) -> int:
+        """Tasks learned once this stage is done: what a replay model fitted after it must hold."""
+        return self.stage + len(self.tasks)
+
 
 class ReplayStrategy(Protocol):
     needs: tuple[Role, ...]  # the roles of the models it builds, at most one per config group (generator, predictor)

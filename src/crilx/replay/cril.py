@@ -136,10 +136,10 @@ class CRIL:
         if ctx.last:
             return {}  # nothing is replayed after the last task; training now would only cost time
         mixed = Trajectories.concat([real, replay])
-        g = self.generator.fit(mixed.first_frames(), mixed.task, self.gen_budget.steps, self.gen_budget.batch_size,
+        g = self.generator.fit(mixed.first_frames(), mixed.task, self.gen_budget.steps_for(ctx.held),
+                               self.gen_budget.batch_size, progress=ctx.progress, log=ctx.log)
+        p = self.predictor.fit(mixed, self.pred_budget.steps_for(ctx.held), self.pred_budget.batch_size,
                                progress=ctx.progress, log=ctx.log)
-        p = self.predictor.fit(mixed, self.pred_budget.steps, self.pred_budget.batch_size, progress=ctx.progress,
-                               log=ctx.log)
         if ctx.heldout is not None:
             errors = {ctx.task_names[t]: self.predictor.open_loop_error(ctx.heldout(t)) for t in ctx.tasks}
             save_json(ctx.diag_dir, "predictor_open_loop.json", errors)

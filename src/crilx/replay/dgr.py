@@ -58,8 +58,8 @@ class DGR:
         if ctx.last:
             return {}  # nothing is replayed after the last task
         mixed = Trajectories.concat([real, replay])
-        g = self.generator.fit(mixed.frames, mixed.frame_task(), self.budget.steps, self.budget.batch_size,
-                               progress=ctx.progress, log=ctx.log)
+        g = self.generator.fit(mixed.frames, mixed.frame_task(), self.budget.steps_for(ctx.held),
+                               self.budget.batch_size, progress=ctx.progress, log=ctx.log)
         return {"generator": self.budget.spent(g)}
 
     def state_dict(self) -> dict[str, Any]:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -14,11 +15,26 @@ from crilx.models.registry import Role
 
 FIT_KEYS = ("name", "steps", "batch_size")
 
+# How a stage's generator or predictor steps follow from the configured figure and the number of tasks the
+# models must hold after the stage. "stage": the same every stage, the paper's; then each earlier task's share
+# of the fit shrinks as tasks are added (over ten tasks the first-frame generator no longer draws the tasks
+# whose frames differ in a few pixels, experiments/ten/probes). "task": the figure per task held, so every task
+# keeps its share; the total grows with the square of the sequence's length.
+STEP_RULES: dict[str, Callable[[int, int], int]] = {
+    "stage": lambda steps, held: steps,
+    "task": lambda steps, held: steps * max(1, held),
+}
+
 
 @dataclass(frozen=True)
 class FitBudget:
     steps: int
     batch_size: int
+    rule: str = "stage"  # a key of STEP_RULES
+
+    def steps_for(self, held: int) -> int:
+        """The steps of a fit after which the model must hold `held` tasks."""
+        return STEP_RULES[self.rule](self.steps, held)
 
     def spent(self, summary: dict) -> dict[str, float]:
         """What one fit really consumed, from its summary: updates made (rolled-back ones excluded; critic
@@ -40,7 +56,7 @@ def build_part(
         raise ValueError(f"this replay strategy needs a {role.title}; choose one with {role.group}=NAME")
     params = {k: v for k, v in OmegaConf.to_container(node, resolve=True).items() if k not in FIT_KEYS}
     model = role.registry.build(node.name, num_tasks=num_tasks, device=device, seed=seed, **extra, **params)
-    return model, FitBudget(int(node.steps), int(node.batch_size))
+    return model, FitBudget(int(node.steps), int(node.batch_size), str(cfg.budget.get("replay_steps_per", "stage")))
 
 
 @torch.inference_mode()

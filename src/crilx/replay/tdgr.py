@@ -47,8 +47,8 @@ class TDGR:
             self.lengths[task] = real.of_task(task).lengths.tolist()
         if ctx.last:
             return {}  # nothing is replayed after the last task
-        g = self.generator.fit(Trajectories.concat([real, replay]), self.budget.steps, self.budget.batch_size,
-                               progress=ctx.progress, log=ctx.log)
+        g = self.generator.fit(Trajectories.concat([real, replay]), self.budget.steps_for(ctx.held),
+                               self.budget.batch_size, progress=ctx.progress, log=ctx.log)
         return {"generator": self.budget.spent(g)}
 
     def state_dict(self) -> dict[str, Any]:
