@@ -359,6 +359,18 @@ def test_replay_fidelity_table_from_replay_stats(tmp_path):
                                      " 37.000 "]
 
 
+def test_fidelity_table_keeps_small_kids_readable(tmp_path):
+    """KIDs of ~1e-4 print with their digits, not as 0.000, so two replays can still be ranked."""
+    sweep = build_sweep(tmp_path / "s", partial=False)
+    fid = {"kid": 8.86e-05, "identifiability": 1.0, "action_tv": 0.5, "stop_rate": 0.0, "length_mean": 1.0,
+           "real_length_mean": 57.0, "episodes": 20, "frames": 20}
+    write_run(sweep, results("dgr", 1, ACCURACY[("cril", 1)], replay_stats=[{"stage": 0}, {"stage": 1, "fidelity": {"0": fid}}]))
+    out = tmp_path / "out"
+    build_report(sweep, out)
+    line = next(ln for ln in (out / "fidelity.md").read_text().splitlines() if ln.startswith("| dgr"))
+    assert line.split("|")[4] == " 8.86e-05 "
+
+
 def test_record_copies_complete_runs_and_seed_zero_replay_only(tmp_path):
     from crilx.report.record import record
 

@@ -173,6 +173,12 @@ FIDELITY = (("kid", "KID ↓"), ("identifiability", "task identified ↑"), ("ac
             ("stop_rate", "stop rate"), ("length_mean", "length"), ("real_length_mean", "real length"))
 
 
+def _figure(v: float) -> str:
+    """Three decimals, or three significant digits below 0.001: KIDs over the fixed features are often ~1e-4,
+    and printed as 0.000 they would hide which replay is closer."""
+    return f"{v:.3f}" if v == 0 or abs(v) >= 1e-3 else f"{v:.2e}"
+
+
 def fidelity_table(runs_by_method: Mapping[str, Sequence[Run]], tasks: Sequence[str]) -> str | None:
     """Replay fidelity per method, stage and earlier task, mean over seeds; None if no run measured it."""
     header = "| method | before task | replayed task | " + " | ".join(h for _, h in FIDELITY) + " |"
@@ -190,7 +196,7 @@ def fidelity_table(runs_by_method: Mapping[str, Sequence[Run]], tasks: Sequence[
         for (stage, t), vals in sorted(cells.items()):
             any_row = True
             name = tasks[t] if t < len(tasks) else str(t)
-            row = [f"{statistics.fmean(vals[k]):.3f}" if vals.get(k) else "—" for k, _ in FIDELITY]
+            row = [_figure(statistics.fmean(vals[k])) if vals.get(k) else "—" for k, _ in FIDELITY]
             lines.append(f"| {method} | {stage + 1} | {name} | " + " | ".join(row) + " |")
     if not any_row:
         return None
