@@ -47,11 +47,12 @@ from crilx.trajectories import Trajectories
 
 @dataclass(frozen=True)
 class _Transitions:
-    """A fit's data on the device: the stored frames once, and per transition (M,) its input frame's index
-    (the target is the next frame), the move executed and the task."""
+    """A fit's data on the device: the stored frames once, and per transition (M,) the indices of its input and
+    target frames (`Trajectories.transitions`), the move executed and the task."""
 
     frames: torch.Tensor
     src: torch.Tensor
+    dst: torch.Tensor
     actions: torch.Tensor
     tasks: torch.Tensor
 
@@ -130,17 +131,18 @@ class EncDecPredictor(Checkpointed):
         from runs of K transitions of one episode. The summary's `mse` is on [-1, 1] pixels (the training
         loss); `copy_mse` is what copying the input would score on the same batches, for scale.
         """
-        src, _, actions = trajs.transitions()
+        src, dst, actions = trajs.transitions()
         if not len(src):
             raise ValueError("the predictor needs at least one transition (an episode of two frames or more)")
         frames = frames_to_device(trajs.frames, self.device)
         data = _Transitions(
             frames,
             torch.as_tensor(src, dtype=torch.long, device=self.device),
+            torch.as_tensor(dst, dtype=torch.long, device=self.device),
             torch.as_tensor(actions, dtype=torch.long, device=self.device),
             torch.as_tensor(trajs.frame_task()[src], dtype=torch.long, device=self.device),
         )
-        starts = self._sequence_starts(np.r_[src[1:] == src[:-1] + 1, False])
+        starts = self._sequence_starts(np.r_[src[1:] == dst[:-1], False])
         self.net.train()
         step = partial(self._train_step, data, starts, batch_size)
         return self.loop.run(step, steps, batch_size, progress=progress, log=log)
@@ -177,7 +179,7 @@ class EncDecPredictor(Checkpointed):
         seen = x
         if self.input_noise > 0:
             seen = x + self.input_noise * torch.randn(x.shape, generator=self.rng, device=self.device)
-        targets = [uint8_to_float(data.frames[data.src[idx + i] + 1]) for i in range(k)]
+        targets = [uint8_to_float(data.frames[data.dst[idx + i]]) for i in range(k)]
         loss = x.new_zeros(())
         for i, y in enumerate(targets):
             seen = self.net(seen, data.actions[idx + i], data.tasks[idx + i])

@@ -56,7 +56,7 @@ def build_part(
         raise ValueError(f"this replay strategy needs a {role.title}; choose one with {role.group}=NAME")
     params = {k: v for k, v in OmegaConf.to_container(node, resolve=True).items() if k not in FIT_KEYS}
     model = role.registry.build(node.name, num_tasks=num_tasks, device=device, seed=seed, **extra, **params)
-    return model, FitBudget(int(node.steps), int(node.batch_size), str(cfg.budget.get("replay_steps_per", "stage")))
+    return model, FitBudget(int(node.steps), int(node.batch_size), str(cfg.budget.replay_steps_per))
 
 
 @torch.inference_mode()

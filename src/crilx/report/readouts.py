@@ -79,9 +79,10 @@ def headline(runs_by_method: Mapping[str, Sequence[Run]]) -> str:
     for method, runs in runs_by_method.items():
         s = [final_average(r, "success") for r in runs]
         a = [final_average(r, "accuracy") for r in runs]
-        if not all(r.complete for r in runs):
+        complete = all(r.complete for r in runs)
+        if not complete:
             partial.append(f"{method} after task {min(r.rows for r in runs)} of {len(runs[0].tasks)}")
-        mark = "†" if not all(r.complete for r in runs) else ""
+        mark = "" if complete else "†"
         lines.append(f"| {method}{mark} | {len(runs)} | {_over_seeds(s)} | {_ratio(s, ref_s) if ref else '—'} | "
                      f"{tables.format_stat(tables.stat(a))} | {_ratio(a, ref_a) if ref else '—'} |")
     notes = [
