@@ -103,3 +103,24 @@ def test_rollouts_in_worker_processes_match_rollouts_in_process(tmp_path):
     here = run_tiny(tmp_path / "a", "finetune", "eval.episodes=3", "eval.workers=1")
     pool = run_tiny(tmp_path / "b", "finetune", "eval.episodes=3", "eval.workers=2")
     assert here["success"] == pool["success"] and here["accuracy"] == pool["accuracy"]
+
+
+def test_replay_models_learn_from_the_mix_the_policy_trained_on(tmp_path, monkeypatch):
+    """The strategy gets the loop's own mix (real then replay), so a stage's frames are not copied a second time."""
+    from crilx.replay.dgr import DGR
+
+    seen = []
+    original = DGR.after_task
+
+    def spy(self, ctx, real, mixed):
+        seen.append((real.num_frames, mixed.num_frames, np.asarray(mixed.frames[:1]).copy(),
+                     np.asarray(real.frames[:1]).copy()))
+        return original(self, ctx, real, mixed)
+
+    monkeypatch.setattr(DGR, "after_task", spy)
+    out = run_tiny(tmp_path, "dgr")
+    replayed = [sum(s["replay_frames_per_task"].values()) for s in out["spent"]["stages"]]
+    assert replayed[0] == 0 and replayed[1] > 0
+    assert [m for _, m, *_ in seen] == [r + p for (r, *_), p in zip(seen, replayed)]
+    assert all(np.array_equal(first_mixed, first_real) for *_, first_mixed, first_real in seen), \
+        "the mix starts with the new task's real frames"

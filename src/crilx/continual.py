@@ -162,6 +162,8 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
         for j in stage.tasks:
             state.profiles[j] = TaskProfile.of(real.of_task(j))
         mixed = Trajectories.concat([real, replay])
+        replayed = _replay_counts(replay)
+        del replay  # its frames now live in `mixed`, which the policy and then the strategy's models train on
 
         state.task_boundaries.append(state.global_step)
         steps = parts.budget.stage_steps(stage, {j: int(real.lengths[real.task == j].sum()) for j in stage.tasks})
@@ -172,11 +174,11 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
                 progress=parts.progress, desc=f"policy {_label(parts, stage)}",
             )
         stage_t["policy_train"] -= stage_t.get("eval_curve", 0.0)  # the curve's evaluations are counted apart
-        del mixed  # a copy of every frame the stage trained on: freed before the strategy builds its own
         state.global_step += steps
         with clock("replay_update"):
-            models = parts.strategy.after_task(ctx, real, replay) or {}
-        state.spent.append(_spent(stage, steps, parts.budget.batch_size, stage_t["policy_train"], real, replay,
+            models = parts.strategy.after_task(ctx, real, mixed) or {}
+        del mixed
+        state.spent.append(_spent(stage, steps, parts.budget.batch_size, stage_t["policy_train"], real, replayed,
                                   models, parts.strategy.memory_bytes()))
         with clock("eval_accuracy"):
             row = parts.evaluator.accuracy_row(parts.trainer.policy, stage.learned, n)
@@ -196,7 +198,7 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
         parts.logger.log({"event": "stage_done", "stage": stage.index, "accuracy": row, "success": srow,
                           "policy_loss": fit["final_loss"], **{f"time_{k}": v for k, v in stage_t.items()}})
         on_stage_done(state)
-        del real, replay
+        del real
     return state
 
 
@@ -246,11 +248,17 @@ def _replay_stats(stage: int, real: Trajectories, replay: Trajectories) -> dict[
             "replay_mean_len": float(replay.lengths.mean()) if replay.num_episodes else None}
 
 
-def _spent(stage: Stage, steps: int, batch: int, policy_seconds: float, real: Trajectories, replay: Trajectories,
-           models: dict[str, dict[str, Any]], memory_bytes: int) -> dict[str, Any]:
+def _replay_counts(replay: Trajectories) -> dict[str, dict[str, int]]:
+    """Frames and episodes replayed per task: all that the stage's ledger keeps of the replay once it is mixed."""
+    tasks = np.unique(replay.task)
+    return {"frames": {str(int(t)): int(np.sum(replay.lengths[replay.task == t])) for t in tasks},
+            "episodes": {str(int(t)): int(np.sum(replay.task == t)) for t in tasks}}
+
+
+def _spent(stage: Stage, steps: int, batch: int, policy_seconds: float, real: Trajectories,
+           replayed: dict[str, dict[str, int]], models: dict[str, dict[str, Any]], memory_bytes: int) -> dict[str, Any]:
     """What this stage consumed, so parity between methods can be read off results.json."""
-    per_task = {str(int(t)): int(np.sum(replay.lengths[replay.task == t])) for t in np.unique(replay.task)}
-    eps = {str(int(t)): int(np.sum(replay.task == t)) for t in np.unique(replay.task)}
+    per_task, eps = replayed["frames"], replayed["episodes"]
     return {"stage": stage.index, "policy_updates": steps, "policy_samples": steps * batch,
             "policy_epochs": steps * batch / max(1, real.num_frames),  # passes over the stage's real frames
             "policy_seconds": float(policy_seconds), "replay_frames_per_task": per_task,

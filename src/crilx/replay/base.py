@@ -63,8 +63,12 @@ class ReplayStrategy(Protocol):
 
     def before_task(self, ctx: StageContext) -> Trajectories: ...
 
-    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> dict[str, dict]:
-        """Update the strategy's models; returns what each model spent ({name: {updates, samples, seconds}})."""
+    def after_task(self, ctx: StageContext, real: Trajectories, mixed: Trajectories) -> dict[str, dict]:
+        """Update the strategy's models; returns what each model spent ({name: {updates, samples, seconds}}).
+
+        `mixed` is the stage's training set as the policy saw it, the new task's real demonstrations followed by
+        the replay: a replay model learns from the same set, so the stage's frames exist once, not twice.
+        """
         ...
 
     def state_dict(self) -> dict[str, Any]: ...

@@ -129,13 +129,12 @@ class CRIL:
         save_replay_diagnostics(ctx.diag_dir, replay, ctx.task_names)
         return replay
 
-    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> dict[str, dict]:
+    def after_task(self, ctx: StageContext, real: Trajectories, mixed: Trajectories) -> dict[str, dict]:
         for task in ctx.tasks:
             lengths = real.of_task(task).lengths
             self.caps[task], self.shortest[task] = int(lengths.max()), int(lengths.min())
         if ctx.last:
             return {}  # nothing is replayed after the last task; training now would only cost time
-        mixed = Trajectories.concat([real, replay])
         g = self.generator.fit(mixed.first_frames(), mixed.task, self.gen_budget.steps_for(ctx.held),
                                self.gen_budget.batch_size, progress=ctx.progress, log=ctx.log)
         p = self.predictor.fit(mixed, self.pred_budget.steps_for(ctx.held), self.pred_budget.batch_size,

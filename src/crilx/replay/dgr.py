@@ -52,12 +52,11 @@ class DGR:
         save_replay_diagnostics(ctx.diag_dir, replay, ctx.task_names)
         return replay
 
-    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> dict[str, dict]:
+    def after_task(self, ctx: StageContext, real: Trajectories, mixed: Trajectories) -> dict[str, dict]:
         for task in ctx.tasks:
             self.mean_lengths[task] = float(real.of_task(task).lengths.mean())
         if ctx.last:
             return {}  # nothing is replayed after the last task
-        mixed = Trajectories.concat([real, replay])
         g = self.generator.fit(mixed.frames, mixed.frame_task(), self.budget.steps_for(ctx.held),
                                self.budget.batch_size, progress=ctx.progress, log=ctx.log)
         return {"generator": self.budget.spent(g)}

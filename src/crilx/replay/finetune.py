@@ -22,7 +22,7 @@ class Finetune:
     def before_task(self, ctx: StageContext) -> Trajectories:
         return Trajectories.empty()
 
-    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> dict[str, dict]:
+    def after_task(self, ctx: StageContext, real: Trajectories, mixed: Trajectories) -> dict[str, dict]:
         return {}
 
     def state_dict(self) -> dict[str, Any]:

@@ -25,7 +25,7 @@ class Rehearsal:
     def before_task(self, ctx: StageContext) -> Trajectories:
         return self.buffer
 
-    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> dict[str, dict]:
+    def after_task(self, ctx: StageContext, real: Trajectories, mixed: Trajectories) -> dict[str, dict]:
         self.buffer = Trajectories.concat([self.buffer, _copy(real)])
         return {}
 

@@ -42,12 +42,12 @@ class TDGR:
         save_replay_diagnostics(ctx.diag_dir, replay, ctx.task_names)
         return replay
 
-    def after_task(self, ctx: StageContext, real: Trajectories, replay: Trajectories) -> dict[str, dict]:
+    def after_task(self, ctx: StageContext, real: Trajectories, mixed: Trajectories) -> dict[str, dict]:
         for task in ctx.tasks:
             self.lengths[task] = real.of_task(task).lengths.tolist()
         if ctx.last:
             return {}  # nothing is replayed after the last task
-        g = self.generator.fit(Trajectories.concat([real, replay]), self.budget.steps_for(ctx.held),
+        g = self.generator.fit(mixed, self.budget.steps_for(ctx.held),
                                self.budget.batch_size, progress=ctx.progress, log=ctx.log)
         return {"generator": self.budget.spent(g)}
 
