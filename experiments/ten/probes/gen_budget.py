@@ -14,28 +14,28 @@ fidelity figures against that task's held-out frames (the last 5 demonstrations)
               trajectories (against every frame of the held-out ones)
 Usage: CRILX_DATA=... python gen_budget.py [CONDITION ...]  -> one JSON line per condition on stdout.
 """
-import glob, json, os, sys, time
+import json
+import sys
+import time
 
 import numpy as np
 import torch
 
+from crilx.config import compose_config
+from crilx.data.store import DemoStore
 from crilx.models.registry import FRAME_GENERATORS
 from crilx.replay.fidelity import features, identifiability, kid
+from crilx.sources import spec_for_task
 
 torch.set_num_threads(1)
 TASKS = ["reach-v3", "button-press-v3", "drawer-open-v3", "door-open-v3", "sweep-v3", "push-v3", "sweep-into-v3"]
 
 
-def episodes(task, n_eps=25):
-    for k in glob.glob(os.path.join(os.environ.get("CRILX_DATA", "data"), task, "*/")):
-        if not os.path.exists(k + "manifest.json"):
-            continue  # a store being written
-        m = json.load(open(k + "manifest.json"))
-        if m["spec"]["episodes"] == n_eps and m["spec"].get("dart_noise", 0.0) == 0.0:
-            f = np.load(k + "frames.npy", mmap_mode="r"); e = np.load(k + "episode_ends.npy")
-            s = np.r_[0, e[:-1]]
-            return [np.asarray(f[s[i]:e[i]]) for i in range(len(e))]
-    raise SystemExit(f"no 25-episode store of {task} under $CRILX_DATA")
+def episodes(task):
+    """The task's 25 demonstrations (20 training, 5 held-out), read through the store from the ten preset's spec."""
+    cfg = compose_config(["preset=ten"])
+    t = DemoStore(cfg.data.root).load(spec_for_task(task, cfg))
+    return [np.asarray(t.episode(i)[0]) for i in range(t.num_episodes)]
 
 
 eps = [episodes(t) for t in TASKS]
