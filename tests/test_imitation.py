@@ -115,6 +115,9 @@ def test_ceiling_table_reads_success_intervals_and_end_reasons(tmp_path):
     assert "45.0 [30, 60]" in reach and "(paper: 23 to 124)" in text
     assert "0.50 [0.33, 0.67]" in drawer and "15/15/0" in drawer
     assert len(cells) == 3
+    twice = ceiling.table(cells, ceiling.paper_order(["drawer-open-v3", "my-task", "reach-v3", "drawer-open-v3"]))
+    assert [line.split(" | ")[0] for line in twice.splitlines()[2:]] == ["| reach-v3", "| drawer-open-v3"]
+    assert ceiling.paper_order(["my-task", "drawer-open-v3", "reach-v3"]) == ["reach-v3", "drawer-open-v3", "my-task"]
     with pytest.raises(ValueError, match="one task"):
         ceiling.cell_of(load_run(tmp_path / "not_a_ceiling_run" / "results.json"))
 

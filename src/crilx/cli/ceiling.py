@@ -99,7 +99,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         for (run_dir, _), cell in zip(runs, cells):
             _record(run_dir / "results.json", args.table, cell)
         cells = ceiling.collect(args.table / "runs")
-    text = ceiling.table(cells, [*order, *(c.task for c in cells)])
+    text = ceiling.table(cells, ceiling.paper_order([*order, *(c.task for c in cells)]))
     print(text)
     if args.table is not None:
         atomic_write_text(args.table / "ceiling.md", text)

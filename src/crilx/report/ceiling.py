@@ -78,13 +78,22 @@ def _ends(c: CeilingCell) -> str:
     return "/".join(str(c.ends.count(k)) for k in ("success", "stop", "cap"))
 
 
+def paper_order(tasks: Iterable[str]) -> list[str]:
+    """The paper's ten tasks in its order, then any others in the order given: a record built up a few tasks at a
+    time still reads as the paper's sequence."""
+    from crilx.report.paper import PAPER_TASKS
+
+    given = list(dict.fromkeys(tasks))
+    return [t for t in PAPER_TASKS if t in given] + [t for t in given if t not in PAPER_TASKS]
+
+
 def table(cells: Iterable[CeilingCell], task_order: Sequence[str] | None = None) -> str:
     """Markdown: a row per task, a column group per number of demonstrations (the lowest seed recorded)."""
     cells = list(cells)
     first_seed = min((c.seed for c in cells), default=0)
     cells = [c for c in cells if c.seed == first_seed]
     by = {(c.task, c.demos): c for c in cells}
-    tasks = list(task_order or dict.fromkeys(c.task for c in cells))
+    tasks = list(dict.fromkeys(task_order or (c.task for c in cells)))  # a task named twice is still one row
     tasks = [t for t in tasks if any(k[0] == t for k in by)]
     sizes = sorted({c.demos for c in cells})
     head = ["task", "expert", f"demo length mean [min, max] (paper: {PAPER_LENGTHS[0]} to {PAPER_LENGTHS[1]})"]
