@@ -27,7 +27,7 @@ class Painter:
         self.env, self.m = env, env.unwrapped.model
         m = self.m
         pos = np.asarray(env.unwrapped._get_pos_objects(), np.float64).copy()[:3]
-        data = env.env.data
+        data = env.unwrapped.data
         hand = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "hand")
         robot_root = m.body_rootid[hand]
         candidates = [g for g in range(m.ngeom) if m.body_rootid[m.geom_bodyid[g]] != robot_root

@@ -31,10 +31,12 @@ torch.set_num_threads(1)
 TASKS = ["reach-v3", "button-press-v3", "drawer-open-v3", "door-open-v3", "sweep-v3", "push-v3", "sweep-into-v3"]
 
 
+CFG = compose_config(["preset=ten"])  # the specs (expert versions, env settings, seed) a ten-task run loads
+
+
 def episodes(task):
     """The task's 25 demonstrations (20 training, 5 held-out), read through the store from the ten preset's spec."""
-    cfg = compose_config(["preset=ten"])
-    t = DemoStore(cfg.data.root).load(spec_for_task(task, cfg))
+    t = DemoStore(CFG.data.root).load(spec_for_task(task, CFG))
     return [np.asarray(t.episode(i)[0]) for i in range(t.num_episodes)]
 
 

@@ -13,6 +13,7 @@ from typing import Any
 
 from crilx.report.collect import ResultsError, Run, find_results, load_run
 from crilx.report.intervals import wilson
+from crilx.report.paper import PAPER_TASKS
 
 # the paper's demonstration lengths (frames), over its ten tasks
 PAPER_LENGTHS = (23, 124)
@@ -81,8 +82,6 @@ def _ends(c: CeilingCell) -> str:
 def paper_order(tasks: Iterable[str]) -> list[str]:
     """The paper's ten tasks in its order, then any others in the order given: a record built up a few tasks at a
     time still reads as the paper's sequence."""
-    from crilx.report.paper import PAPER_TASKS
-
     given = list(dict.fromkeys(tasks))
     return [t for t in PAPER_TASKS if t in given] + [t for t in given if t not in PAPER_TASKS]
 
