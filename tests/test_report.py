@@ -306,7 +306,9 @@ def test_headline_leads_with_success_and_accuracy_against_rehearsal(report):
     assert rows["cril"][1] == "0.383 [0.17, 0.60]"
     assert rows["rehearsal"][2].startswith("1.00 [")
     assert rows["joint"][0] == "1" and list(rows)[-1] == "joint"  # the offline model comes last
-    assert rows["joint"][2] == "1.02 (1 seed)"  # joint 0.4667 / rehearsal 0.4583 (2 seeds): no interval over 1 seed
+    # joint has seed 1 only, so its ratio reads rehearsal's seed 1 alone, not the mean of both rehearsal seeds:
+    # joint 0.4667 / rehearsal seed 1 (0.45 x 3) / 3 = 1.04 (and not 0.4667 / 0.4583 = 1.02); no interval over 1 seed
+    assert rows["joint"][2] == "1.04 (1 shared seed)"
     assert "95% t interval" in text and "resampling seeds" in text
 
 

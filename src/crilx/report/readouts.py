@@ -49,11 +49,17 @@ def _proportion(runs: Sequence[Run], task: int | None = None) -> str:
     return f"{k / n:.3f} [{lo:.2f}, {hi:.2f}]"
 
 
-def _ratio(values: Sequence[float | None], ref: Sequence[float | None]) -> str:
-    r = ratio_interval([v for v in values if v is not None], [v for v in ref if v is not None])
+def _ratio(values: Mapping[int, float | None], ref: Mapping[int, float | None]) -> str:
+    """The ratio over the seeds both sides have, so that a method with fewer seeds is not read against a mean
+    of the reference's other seeds; the number of shared seeds is printed where it is below either side's."""
+    shared = sorted(s for s in values.keys() & ref.keys() if values[s] is not None and ref[s] is not None)
+    r = ratio_interval([values[s] for s in shared], [ref[s] for s in shared])  # type: ignore[misc]
     if r is None:
         return "—"
-    return f"{r[0]:.2f} (1 seed)" if r[1] is None else f"{r[0]:.2f} [{r[1]:.2f}, {r[2]:.2f}]"
+    note = "" if len(shared) == len(values) == len(ref) else f" ({len(shared)} shared seeds)"
+    if r[1] is None:
+        return f"{r[0]:.2f} (1 shared seed)"
+    return f"{r[0]:.2f} [{r[1]:.2f}, {r[2]:.2f}]{note}"
 
 
 def _over_seeds(values: Sequence[float | None]) -> str:
@@ -68,8 +74,8 @@ def _over_seeds(values: Sequence[float | None]) -> str:
 def headline(runs_by_method: Mapping[str, Sequence[Run]]) -> str:
     """Success beside accuracy after the last task, each with its ratio to rehearsal and an interval."""
     ref = runs_by_method.get(REFERENCE, ())
-    ref_s = [final_average(r, "success") for r in ref]
-    ref_a = [final_average(r, "accuracy") for r in ref]
+    ref_s = {r.seed: final_average(r, "success") for r in ref}
+    ref_a = {r.seed: final_average(r, "accuracy") for r in ref}
     lines = [
         "| method | seeds | final success [95% CI] | success × rehearsal [95% CI] | final accuracy | "
         "accuracy × rehearsal [95% CI] |",
@@ -79,18 +85,21 @@ def headline(runs_by_method: Mapping[str, Sequence[Run]]) -> str:
     for method, runs in runs_by_method.items():
         s = [final_average(r, "success") for r in runs]
         a = [final_average(r, "accuracy") for r in runs]
+        by_seed_s = {r.seed: v for r, v in zip(runs, s, strict=True)}
+        by_seed_a = {r.seed: v for r, v in zip(runs, a, strict=True)}
         complete = all(r.complete for r in runs)
         if not complete:
             partial.append(f"{method} after task {min(r.rows for r in runs)} of {len(runs[0].tasks)}")
         mark = "" if complete else "†"
-        lines.append(f"| {method}{mark} | {len(runs)} | {_over_seeds(s)} | {_ratio(s, ref_s) if ref else '—'} | "
-                     f"{tables.format_stat(tables.stat(a))} | {_ratio(a, ref_a) if ref else '—'} |")
+        lines.append(f"| {method}{mark} | {len(runs)} | {_over_seeds(s)} | {_ratio(by_seed_s, ref_s) if ref else '—'} | "
+                     f"{tables.format_stat(tables.stat(a))} | {_ratio(by_seed_a, ref_a) if ref else '—'} |")
     notes = [
         "",
         "Final success: closed-loop success on all tasks after the last task, mean over seeds with its 95% t "
         "interval (seeds are the replicates). Final accuracy: held-out action accuracy on all tasks, mean ± std "
         "over seeds. "
-        "Ratios: mean over seeds against rehearsal's, with a 95% interval from resampling seeds; "
+        "Ratios: mean over the seeds both methods ran against rehearsal's mean over the same seeds, with a 95% "
+        "interval from resampling seeds; "
         f"'—' where rehearsal's figure is below {MIN_IDEAL} (a ratio over a figure near zero is noise).",
     ]
     if partial:
