@@ -129,11 +129,17 @@ def test_ceiling_cli_trains_each_task_alone_records_and_resumes(tmp_path, capsys
     # overrides on either side of the options, as a user types them
     args = [*TINY, "--demos", "3", "--table", str(tmp_path / "table"), "task_sequence.limit=2",
             f"out_root={tmp_path / 'out'}", f"data.root={tmp_path / 'data'}", "eval.final_episodes=2"]
+    readme = tmp_path / "table" / "README.md"
+    readme.parent.mkdir()
+    readme.write_text("# prose\n<!-- results:ceiling -->\nstale\n<!-- /results:ceiling -->\nmore prose\n")
     assert main(args) == 0
     runs = sorted((tmp_path / "table" / "runs").glob("*/demos=3/seed=0/results.json"))
     assert [p.parts[-4] for p in runs] == ["synth-green", "synth-red"]
     table = (tmp_path / "table" / "ceiling.md").read_text()
     assert "synth-red" in table and "synth-green" in table and "3 demos: accuracy" in table
+    # the README's block holds the table as written, its prose around it kept
+    assert readme.read_text() == (f"# prose\n<!-- results:ceiling -->\n{table.strip()}\n"
+                                  "<!-- /results:ceiling -->\nmore prose\n")
     trained = sorted((tmp_path / "out" / "ceiling").glob("*/demos=3/seed=0/results.json"))
     before = [(p.stat().st_mtime_ns, p.read_bytes()) for p in [*trained, *runs]]
     assert main(args) == 0  # a rerun finds both runs finished: nothing is trained or recorded again

@@ -442,3 +442,17 @@ def test_paper_table_only_for_the_papers_ten_tasks(tmp_path, report):
     assert rows["cril"][2] == f"{0.85 - PAPER_FINAL_ACCURACY['cril']:+.2f}"
     assert rows["cril"][3].startswith("0.425")
     assert rows["finetune"][2] == f"{0.3 - PAPER_FINAL_ACCURACY['finetune']:+.2f}"
+
+
+def test_a_generated_block_replaces_only_its_contents_and_a_missing_one_is_named(tmp_path):
+    from crilx.report.blocks import replace_block, update_file
+
+    text = "a\n<!-- results:x -->\nold\n<!-- /results:x -->\nb\n<!-- results:y -->\nkeep\n<!-- /results:y -->\n"
+    assert replace_block(text, "x", "new\n") == text.replace("old", "new")
+    with pytest.raises(ValueError, match="no block <!-- results:z -->"):
+        replace_block(text, "z", "new")
+    path = tmp_path / "README.md"
+    path.write_text("no markers\n")
+    with pytest.raises(ValueError, match="README.md has no block"):
+        update_file(path, "x", "new")
+    assert path.read_text() == "no markers\n"  # nothing half-written

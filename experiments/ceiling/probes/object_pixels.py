@@ -100,14 +100,23 @@ def probe(task: str, episodes: int) -> dict:
 
 
 if __name__ == "__main__":
+    from pathlib import Path
+
+    from crilx.io import atomic_write_text
+    from crilx.report.blocks import update_file
     from crilx.report.paper import PAPER_TASKS
 
     episodes = int(sys.argv[1]) if len(sys.argv) > 1 else 10
     tasks = sys.argv[2:] or list(PAPER_TASKS)
-    print("| task | object body | object px, robot hidden | object px visible, reset frame | median px visible "
-          "over a demonstration | share of frames with <= 1 px | goal px, reset frame |")
-    print("| --- | --- | ---: | ---: | ---: | ---: | ---: |")
+    lines = ["| task | object body | object px, robot hidden | object px visible, reset frame | median px visible "
+             "over a demonstration | share of frames with <= 1 px | goal px, reset frame |",
+             "| --- | --- | ---: | ---: | ---: | ---: | ---: |"]
     for task in tasks:
         r = probe(task, episodes)
-        print(f"| {r['task']} | {r['object']} | {r['unoccluded']:.1f} | {r['first']:.1f} | {r['median']:.1f} | "
-              f"{r['hidden']:.2f} | {r['goal']:.1f} |", flush=True)
+        lines.append(f"| {r['task']} | {r['object']} | {r['unoccluded']:.1f} | {r['first']:.1f} | {r['median']:.1f} | "
+                     f"{r['hidden']:.2f} | {r['goal']:.1f} |")
+        print(lines[-1], flush=True)
+    table = "\n".join(lines) + "\n"
+    here = Path(__file__).resolve().parent.parent
+    atomic_write_text(here / "object_pixels.md", table)
+    update_file(here / "README.md", "object_pixels", table)  # the README's copy is this table, never a hand copy

@@ -5,7 +5,8 @@ trained on that task alone (the `joint` method with one task, so the same budget
 continual run) and rolled out in the simulator. Runs go to `${out_root}/ceiling/<task>/demos=<N>/seed=<S>`; a
 rerun skips the finished ones. With --table, each finished run's results.json is copied to
 `<table>/runs/<task>/demos=<N>/seed=<S>/` and the table (ceiling.md, ceiling.json) is rebuilt from everything
-recorded there, so calls with other counts or tasks add to one table, and the record alone reproduces it.
+recorded there, so calls with other counts or tasks add to one table, and the record alone reproduces it; a
+`<!-- results:ceiling -->` block in TABLE/README.md is rebuilt with the table.
 """
 
 from __future__ import annotations
@@ -21,11 +22,13 @@ from omegaconf import DictConfig
 from crilx.cli.errors import path_error
 from crilx.config import ConfigError, compose_config, tasks_of
 from crilx.io import atomic_write_bytes, atomic_write_json, atomic_write_text
-from crilx.report import ceiling
+from crilx.report import blocks, ceiling
 from crilx.report.collect import load_run
 from crilx.validate import validate
 
 PROG = "crilx-ceiling"
+CEILING_BLOCK = "ceiling"
+"""the block of TABLE/README.md that holds ceiling.md, rebuilt with it where the README has one"""
 log = logging.getLogger("crilx")
 
 
@@ -104,6 +107,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.table is not None:
         atomic_write_text(args.table / "ceiling.md", text)
         atomic_write_json(args.table / "ceiling.json", ceiling.summary(cells))
+        readme = args.table / "README.md"
+        if readme.exists() and blocks.markers(CEILING_BLOCK)[0] in readme.read_text():
+            blocks.update_file(readme, CEILING_BLOCK, text)
+            log.info("updated the %s block of %s", CEILING_BLOCK, readme)
     return 0
 
 

@@ -9,8 +9,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from crilx.cli.errors import path_error
-from crilx.io import atomic_write_text
-from crilx.report import DEFAULT_IDEAL_FALLBACK, NoResultsError, build_report
+from crilx.report import DEFAULT_IDEAL_FALLBACK, NoResultsError, blocks, build_report
 
 PROG = "crilx-report"
 
@@ -40,15 +39,8 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
 
 def update_readme(readme: Path, out: Path) -> None:
     """Put the report's headline table into the README block named after the report folder."""
-    name = out.resolve().name
-    start, end = f"<!-- results:{name} -->", f"<!-- /results:{name} -->"
-    text = readme.read_text()
-    if start not in text or end not in text:
-        raise ValueError(f"{readme} has no block {start} ... {end}")
-    body = (out / "headline.md").read_text().split("\n", 2)[2].strip()
-    head, rest = text.split(start, 1)
-    _, tail = rest.split(end, 1)
-    atomic_write_text(readme, f"{head}{start}\n{body}\n{end}{tail}")
+    body = (out / "headline.md").read_text().split("\n", 2)[2]
+    blocks.update_file(readme, out.resolve().name, body)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
