@@ -1,0 +1,77 @@
+"""Where the reach expert's level legs lose sight of the goal dot: version 3 (x, then y onto the ray) against
+the registered expert (x to 6 cm beside the ray, y, then x onto it).
+
+For each reset it replays the expert and, on every frame of the level legs (after the rise, before the descent),
+counts the goal's visible pixels (`object_pixels.Painter`: the site recoloured, two renders diffed). Printed per
+plan: the distance from the gripper to the ray point at the last frame that still showed the dot, and how many
+level-leg moves were decided on frames without it.
+
+usage: python reach_dot.py [RESETS]   (default 20)
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+
+import numpy as np
+from object_pixels import Painter
+
+from crilx.experts import make_expert
+from crilx.experts.tasks.reach import CROSSING, ReachExpert, _camera, _goal, ray_point
+from crilx.experts.waypoint import Waypoint
+from crilx.sim.actions import STOP
+from crilx.sim.env import DiscreteEnv
+
+
+@dataclass
+class Version3(ReachExpert):
+    """Version 3's plan: rise, then x and y straight onto the ray, then down it."""
+
+    version: str = "3"
+
+    def plan(self, env: DiscreteEnv) -> list[Waypoint]:
+        full = super().plan(env)
+        over = ray_point(_camera(env), _goal(env), CROSSING)
+        return [full[0], Waypoint(lambda e: over, order="xy"), full[-1]]
+
+
+def probe(expert: ReachExpert, resets: int) -> dict[str, float]:
+    env = DiscreteEnv("reach-v3")
+    mujoco = env._mujoco
+    last_seen, blind, moves = [], 0, 0
+    for seed in range(resets):
+        frame = env.reset(seed)
+        expert.reset(env)
+        painter = Painter(env, mujoco)
+        over = ray_point(_camera(env), _goal(env), CROSSING)
+        seen_at = None
+        for _ in range(80):
+            a = expert.act(env, frame)
+            if a == STOP or a == 6:  # the descent starts (or the episode ends)
+                break
+            if a in (1, 2, 3, 4):
+                moves += 1
+                if painter.goal_pixels(frame) >= 1:
+                    seen_at = float(np.hypot(*(env.tcp[:2] - over[:2])))
+                else:
+                    blind += 1
+            frame, done = env.step(a)
+            if done:
+                break
+        last_seen.append(np.nan if seen_at is None else seen_at)
+    env.close()
+    return {"last_seen_cm": 100 * float(np.nanmean(last_seen)), "last_seen_max_cm": 100 * float(np.nanmax(last_seen)),
+            "blind_moves": blind / resets, "level_moves": moves / resets}
+
+
+if __name__ == "__main__":
+    resets = int(sys.argv[1]) if len(sys.argv) > 1 else 20
+    print("| plan | level moves a demonstration | of them on frames without the dot | gripper to ray when the dot was "
+          "last seen, cm (mean, max) |")
+    print("| --- | ---: | ---: | ---: |")
+    for name, expert in (("version 3: x, y onto the ray", Version3()),
+                         (f"version {make_expert('reach-v3').version}: x to 6 cm beside, y, x", make_expert("reach-v3"))):
+        r = probe(expert, resets)
+        print(f"| {name} | {r['level_moves']:.1f} | {r['blind_moves']:.1f} | {r['last_seen_cm']:.1f}, "
+              f"{r['last_seen_max_cm']:.1f} |", flush=True)
