@@ -60,21 +60,3 @@ def test_reach_expert_rises_once_then_never_goes_up():
         first_move = int(np.argmax(a != 5))  # 5: +z
         assert first_move >= 10 and not np.any(a[first_move:] == 5), a.tolist()
     env.close()
-
-
-def test_reach_expert_ends_its_level_legs_coming_in_along_x_from_beside_the_ray():
-    """The y leg runs 6 cm beside the goal's ray, where the dot is in view; the last level move is along x."""
-    from itertools import groupby
-
-    from crilx.experts.tasks.reach import BESIDE
-
-    env = DiscreteEnv("reach-v3", render=False)
-    expert = make_expert("reach-v3")
-    for seed in SEEDS:
-        a = run_expert(env, expert, seed).actions
-        first_descent = int(np.argmax(a == 6))
-        runs = [(axis, len(list(g))) for axis, g in groupby((m - 1) // 2 for m in a[:first_descent] if m in (1, 2, 3, 4))]
-        # x (possibly none, where the ray lies within 6 cm of the start), then y, then the last 6 cm in x
-        assert [axis for axis, _ in runs][-2:] == [1, 0], (seed, runs)
-        assert abs(runs[-1][1] - BESIDE / 0.01) <= 2, (seed, runs)  # moves of about 1 cm each
-    env.close()

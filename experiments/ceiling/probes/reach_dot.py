@@ -1,5 +1,6 @@
-"""Where the reach expert's level legs lose sight of the goal dot: version 3 (x, then y onto the ray) against
-the registered expert (x to 6 cm beside the ray, y, then x onto it).
+"""Where the reach expert's level legs lose sight of the goal dot: the registered expert (version 3: x, then y
+onto the ray) against a side-step plan (x to 6 cm beside the ray, y, then the last 6 cm in x onto it), which was
+tried as version 4 and measured worse in closed loop (`experiments/ceiling/README.md`).
 
 For each reset it replays the expert and, on every frame of the level legs (after the rise, before the descent),
 counts the goal's visible pixels (`object_pixels.Painter`: the site recoloured, two renders diffed). Printed per
@@ -23,17 +24,24 @@ from crilx.experts.waypoint import Waypoint
 from crilx.sim.actions import STOP
 from crilx.sim.env import DiscreteEnv
 
+BESIDE = 0.06  # how far beside the goal's ray (in x) the side-step plan runs its y leg: the dot stays in view
+
 
 @dataclass
-class Version3(ReachExpert):
-    """Version 3's plan: rise, then x and y straight onto the ray, then down it."""
+class BesideTheRay(ReachExpert):
+    """The side-step plan: rise, x to `BESIDE` short of the ray on the start's side, y level with the goal, then
+    x onto the ray, then down it. It adds no moves but where the ray lies within 6 cm of the start in x."""
 
-    version: str = "3"
+    version: str = "beside"
 
     def plan(self, env: DiscreteEnv) -> list[Waypoint]:
         full = super().plan(env)
-        over = ray_point(_camera(env), _goal(env), CROSSING)
-        return [full[0], Waypoint(lambda e: over, order="xy"), full[-1]]
+        start, over = env.tcp, ray_point(_camera(env), _goal(env), CROSSING)
+        side = 1.0 if over[0] <= start[0] else -1.0
+        beside = np.array([over[0] + side * BESIDE, start[1], CROSSING])
+        level = np.array([beside[0], over[1], CROSSING])
+        return [full[0], Waypoint(lambda e: beside, order="x"), Waypoint(lambda e: level, order="y"),
+                Waypoint(lambda e: over, order="x"), full[-1]]
 
 
 def probe(expert: ReachExpert, resets: int) -> dict[str, float]:
@@ -70,8 +78,9 @@ if __name__ == "__main__":
     print("| plan | level moves a demonstration | of them on frames without the dot | gripper to ray when the dot was "
           "last seen, cm (mean, max) |")
     print("| --- | ---: | ---: | ---: |")
-    for name, expert in (("version 3: x, y onto the ray", Version3()),
-                         (f"version {make_expert('reach-v3').version}: x to 6 cm beside, y, x", make_expert("reach-v3"))):
+    for name, expert in ((f"registered (version {make_expert('reach-v3').version}): x, y onto the ray",
+                          make_expert("reach-v3")),
+                         ("side step: x to 6 cm beside, y, x", BesideTheRay())):
         r = probe(expert, resets)
         print(f"| {name} | {r['level_moves']:.1f} | {r['blind_moves']:.1f} | {r['last_seen_cm']:.1f}, "
               f"{r['last_seen_max_cm']:.1f} |", flush=True)
