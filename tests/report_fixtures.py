@@ -102,6 +102,8 @@ def results(method: str, seed: int, rows: list[list[float]], *, success: bool = 
         "config": {"method": method},
         "versions": {"crilx": "0.1.0"},
     }
+    if seed == 1:  # seed 2 stands for a run from before results kept the machine
+        data["machine"] = {"cpu": "Fixture CPU", "cores": 2, "isa": ["avx2"]}
     data.update(extra)
     return data
 

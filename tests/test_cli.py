@@ -42,8 +42,12 @@ def test_a_sweep_writes_one_results_file_per_run(tmp_path):
     assert [str(p) for p in files] == [
         "multirun/smoke/finetune/seed=0/results.json", "multirun/smoke/finetune/seed=1/results.json",
         "multirun/smoke/rehearsal/seed=0/results.json", "multirun/smoke/rehearsal/seed=1/results.json"]
+    from crilx.machine import describe
+
     for p in files:
-        assert json.loads((tmp_path / p).read_text())["status"] == "complete"
+        out = json.loads((tmp_path / p).read_text())
+        assert out["status"] == "complete"
+        assert out["machine"] == describe()  # every result names the CPU it was measured on
 
 
 @pytest.mark.slow

@@ -330,6 +330,8 @@ def test_end_reasons_and_budget_tables(report):
     budget = (out / "budget.md").read_text()
     line = next(ln for ln in budget.splitlines() if ln.startswith("| joint"))
     assert "1,200" in line  # the offline model's policy updates, as every sequential method's
+    line = next(ln for ln in budget.splitlines() if ln.startswith("| rehearsal"))
+    assert line.endswith("| Fixture CPU (1); not recorded (1) |")  # which CPU each wall time was measured on
 
 
 def test_an_ideal_near_zero_prints_a_dash_and_says_why(tmp_path):
@@ -456,3 +458,15 @@ def test_a_generated_block_replaces_only_its_contents_and_a_missing_one_is_named
     with pytest.raises(ValueError, match="README.md has no block"):
         update_file(path, "x", "new")
     assert path.read_text() == "no markers\n"  # nothing half-written
+
+
+def test_the_machine_is_read_from_cpuinfo_and_falls_back_without_it(tmp_path):
+    from crilx.machine import describe
+
+    info = tmp_path / "cpuinfo"
+    info.write_text("processor\t: 0\nmodel name\t: Test EPYC 7B13\nflags\t\t: fpu sse2 avx2 fma\n\n"
+                    "processor\t: 1\nmodel name\t: Test EPYC 7B13\nflags\t\t: fpu sse2 avx2 fma\n")
+    m = describe(info)
+    assert m["cpu"] == "Test EPYC 7B13" and m["isa"] == ["avx2"] and m["cores"] >= 1
+    m = describe(tmp_path / "missing")
+    assert m["cpu"] and m["isa"] == []  # platform's name of the machine, no extensions claimed

@@ -18,6 +18,7 @@ import numpy as np
 import torch
 from omegaconf import DictConfig, OmegaConf
 
+from crilx import machine
 from crilx.config import tasks_of
 from crilx.continual import Budget, LoopParts, RunState, run_continual
 from crilx.data.split import split_episodes
@@ -214,7 +215,7 @@ def results_of(cfg: DictConfig, parts: RunParts, digest: str, status: str) -> di
         "timings": {**st.timings, "data_load": parts.data_seconds, "total": elapsed, "stages": st.stage_timings},
         "memory_bytes": kept,
         "memory": {"replay_bytes": kept, "policy_bytes": num_bytes(parts.trainer.policy)},
-        "data_access": parts.stream.ledger_dicts(), "device": str(parts.device),
+        "data_access": parts.stream.ledger_dicts(), "device": str(parts.device), "machine": machine.describe(),
         "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
         "config_digest": digest, "config": OmegaConf.to_container(cfg, resolve=True), "versions": versions(),
         "command": " ".join(sys.argv),

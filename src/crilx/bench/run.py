@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
 import resource
 import tempfile
 import time
@@ -21,6 +20,7 @@ import numpy as np
 import torch
 from torch.utils.flop_counter import FlopCounterMode
 
+from crilx import machine
 from crilx.io import atomic_write_json
 
 if TYPE_CHECKING:
@@ -337,7 +337,7 @@ def main(argv: list[str] | None = None) -> int:
     k = lambda n: max(2, int(n * s))  # noqa: E731
     results: dict[str, Any] = {
         "machine": {"device": str(device), "gpu": torch.cuda.get_device_name() if big else None,
-                    "cpu": platform.processor() or platform.machine(), "threads": torch.get_num_threads(),
+                    **machine.describe(), "threads": torch.get_num_threads(),
                     "torch": torch.__version__},
     }
     steps = [
@@ -368,7 +368,8 @@ def main(argv: list[str] | None = None) -> int:
 
 def format_table(r: dict[str, Any]) -> str:
     m = r["machine"]
-    lines = [f"device: {m['device']}{' (' + m['gpu'] + ')' if m['gpu'] else ''}, torch threads {m['threads']}", ""]
+    cpu = f", CPU {m['cpu']} ({m['cores']} cores; {' '.join(m['isa']) or 'no AVX2'})" if m.get("cpu") else ""
+    lines = [f"device: {m['device']}{' (' + m['gpu'] + ')' if m['gpu'] else ''}{cpu}, torch threads {m['threads']}", ""]
     lines.append(f"{'figure':<34}{'measured':>14}{'limit':>14}{'ratio':>8}  target")
     c = r["collection"]
     lines.append(f"{'collect frames/s vs render-only':<34}{c['collect_fps']:>14.1f}{c['render_fps']:>14.1f}"

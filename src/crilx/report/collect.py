@@ -66,6 +66,8 @@ class Run:
     """per task index: a few numbers of its training demonstrations (episodes, length mean/min/max, actions)"""
     train_episodes: int | None = None
     """training demonstrations per task, from the run's config"""
+    cpu: str | None = None
+    """the CPU model the run was measured on (results.json's machine; None in records made before it was kept)"""
 
     @property
     def directory(self) -> Path:
@@ -198,6 +200,7 @@ def _run_from_dict(path: Path, d: dict[str, Any]) -> Run:
         spent=d.get("spent") if isinstance(d.get("spent"), dict) else None,
         fidelity=_fidelity(d.get("replay_stats")),
         eval_seconds=_eval_seconds(d.get("timings")),
+        cpu=str(d["machine"]["cpu"]) if isinstance(d.get("machine"), dict) and d["machine"].get("cpu") else None,
         memory_by_stage=tuple(int(s["memory_bytes"]) for s in (d.get("spent") or {}).get("stages", [])
                               if isinstance(s, dict) and "memory_bytes" in s),
         demonstrations={int(t): dict(v) for t, v in d["demonstrations"].items()} if d.get("demonstrations") else None,

@@ -148,10 +148,17 @@ def end_reasons(runs_by_method: Mapping[str, Sequence[Run]], tasks: Sequence[str
     return "\n".join(lines) + "\n"
 
 
+def _cpus(runs: Sequence[Run]) -> str:
+    counts: dict[str, int] = {}
+    for r in runs:
+        counts[r.cpu or "not recorded"] = counts.get(r.cpu or "not recorded", 0) + 1
+    return "; ".join(f"{cpu} ({n})" for cpu, n in sorted(counts.items()))
+
+
 def budget_table(runs_by_method: Mapping[str, Sequence[Run]]) -> str:
     """What each method spent per run (mean over seeds): parity is read off this table."""
     cols = ("policy updates", "policy samples", "generator updates", "generator samples", "predictor updates",
-            "replayed frames / earlier task", "wall min (mean, max)", "evaluation share")
+            "replayed frames / earlier task", "wall min (mean, max)", "evaluation share", "CPU")
     lines = ["| method | seeds | " + " | ".join(cols) + " |", "| --- | ---: | " + " | ".join("---:" for _ in cols) + " |"]
     for method, runs in runs_by_method.items():
         spent = [r.spent for r in runs if r.spent]
@@ -170,12 +177,14 @@ def budget_table(runs_by_method: Mapping[str, Sequence[Run]]) -> str:
         cells = [mean("policy_updates"), mean("policy_samples"), mean("updates", "generator"),
                  mean("samples", "generator"), mean("updates", "predictor"), mean("replay_frames_per_task_mean"),
                  f"{statistics.fmean(walls):.1f}, {max(walls):.1f}",
-                 f"{statistics.fmean(shares):.2f}" if shares else "—"]
+                 f"{statistics.fmean(shares):.2f}" if shares else "—", _cpus(runs)]
         lines.append(f"| {method} | {len(runs)} | " + " | ".join(cells) + " |")
     lines += ["", "Per run, summed over stages: policy updates and the frames they drew; generator updates (a critic "
               "update for a GAN, an optimiser step for a VAE) and the real frames they scored; predictor updates; "
               "replayed frames per earlier task and stage; wall time of the whole run (evaluation included) and the share of "
-              "it spent evaluating (held-out accuracy, the forgetting curve's points and closed-loop rollouts)."]
+              "it spent evaluating (held-out accuracy, the forgetting curve's points and closed-loop rollouts); the CPU "
+              "models the runs were measured on, with their number of runs ('not recorded' for runs from before "
+              "results kept it): wall times compare only within one CPU model."]
     return "\n".join(lines) + "\n"
 
 
