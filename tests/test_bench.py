@@ -28,6 +28,9 @@ CPU = torch.device("cpu")
 def test_training_benchmarks_run_and_report_ratios():
     for out in (bench_policy(2, 4, CPU), bench_predictor(2, 4, CPU, 8), bench_wgangp(5, 4, CPU, 8)):
         assert out["pipeline_samples_s"] > 0 and out["model_samples_s"] > 0 and out["ratio"] > 0
+    gan = bench_wgangp(5, 8, CPU, 8)
+    assert gan["gp_samples"] == 2 and gan["gp_subset_samples_s"] > 0
+    assert math.isclose(gan["gp_subset_vs_full"], gan["gp_subset_samples_s"] / gan["model_samples_s"])
 
 
 def test_flop_figures_set_training_against_the_conv_limit():
@@ -68,7 +71,9 @@ def test_format_table_shows_the_new_figures():
             "bf16": {"skipped": "no native bf16"}, "bf16_channels_last": {"skipped": "no native bf16"}}},
     }
     r["flops"] = flops_figures(r, {"flop_s": 4e6, "shape": "conv"})
+    r["wgangp_critic"].update(gp_samples=1, gp_subset_samples_s=3.0, gp_subset_vs_full=1.5)
     table = format_table(r)
+    assert "penalty on 1" in table and "generator.gp_samples=1" in table
     assert "conv limit GFLOP/s" in table and "policy model GFLOP/s" in table
     assert "WGAN-GP critic pipeline GFLOP/s" in table and "policy samples/s channels-last" in table
     assert "skipped" in table

@@ -158,3 +158,18 @@ def test_task_bias_and_augment_resume_exactly():
 def test_unknown_gan_augmentation_is_refused_in_one_line():
     with pytest.raises(ValueError, match="unknown GAN augmentation flip; known: color, translation, cutout"):
         _build("wgangp", augment=["flip"])
+
+
+def test_gradient_penalty_on_a_subset_of_the_batch():
+    frames, tasks = _data()
+    seen: list[int] = []
+    gen = _build("wgangp", gp_samples=3)
+    gen.critic.register_forward_hook(lambda _m, args, _out: seen.append(len(args[0])))
+    gen.fit(frames, tasks, steps=2, batch_size=8)
+    assert seen[:2] == [16, 3]  # real and fake together, then the penalty's interpolates only
+    full, whole = _build("wgangp"), _build("wgangp", gp_samples=8)  # a subset as large as the batch is the paper's
+    a, b = full.fit(frames, tasks, steps=3, batch_size=8), whole.fit(frames, tasks, steps=3, batch_size=8)
+    assert a["loss_d"] == b["loss_d"] and a["gp"] == b["gp"]
+    assert gen.fit(frames, tasks, steps=1, batch_size=8)["gp"] >= 0
+    with pytest.raises(ValueError, match="gp_samples must be a positive number"):
+        _build("wgangp", gp_samples=0)

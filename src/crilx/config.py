@@ -177,6 +177,7 @@ class WGANGPSchema(FitSchema):
     base_channels: int = MISSING
     lambda_gp: float = MISSING
     n_critic: int = MISSING
+    gp_samples: int | None = None
     lr: float = MISSING
     betas: list[float] = MISSING
     critic_norm: str = MISSING

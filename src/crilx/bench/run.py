@@ -203,16 +203,8 @@ def bench_predictor(steps: int, batch: int, device: torch.device, width: int) ->
             "width": width}
 
 
-def bench_wgangp(steps: int, batch: int, device: torch.device, width: int) -> dict[str, Any]:
-    """Critic samples/s of `fit` vs the same critic/generator schedule on tensors already in memory."""
-    from crilx.models.registry import FRAME_GENERATORS
-
-    data = _fake(2000)
-    gan = FRAME_GENERATORS.build("wgangp", num_tasks=2, device=device, seed=0, base_channels=width)
-    gan.fit(data.frames, data.frame_task(), 2, batch)
-    pipeline = _rate(steps * batch, lambda: gan.fit(data.frames, data.frame_task(), steps, batch))
-    real = torch.rand(batch, 3, 64, 64, device=device) * 2 - 1
-    task = torch.randint(0, 2, (batch,), device=device)
+def _gan_model_rate(gan: Any, steps: int, real: torch.Tensor, task: torch.Tensor, device: torch.device) -> float:
+    """Critic samples/s of the critic/generator schedule on tensors already in memory."""
 
     def model_only() -> None:
         for i in range(steps):
@@ -221,11 +213,31 @@ def bench_wgangp(steps: int, batch: int, device: torch.device, width: int) -> di
                 gan._generator_step(task)
         _sync(device)
 
-    model = _rate(steps * batch, model_only)
+    gan._critic_step(real, task)  # warm-up: kernel choice for these shapes
+    return _rate(steps * len(real), model_only)
+
+
+def bench_wgangp(steps: int, batch: int, device: torch.device, width: int) -> dict[str, Any]:
+    """Critic samples/s of `fit` vs the same critic/generator schedule on tensors already in memory, and the
+    same schedule with the gradient penalty on a quarter of each batch (`gp_samples`, a speed setting)."""
+    from crilx.models.registry import FRAME_GENERATORS
+
+    data = _fake(2000)
+    gan = FRAME_GENERATORS.build("wgangp", num_tasks=2, device=device, seed=0, base_channels=width)
+    gan.fit(data.frames, data.frame_task(), 2, batch)
+    pipeline = _rate(steps * batch, lambda: gan.fit(data.frames, data.frame_task(), steps, batch))
+    real = torch.rand(batch, 3, 64, 64, device=device) * 2 - 1
+    task = torch.randint(0, 2, (batch,), device=device)
+    model = _gan_model_rate(gan, steps, real, task, device)
+    quarter = max(1, batch // 4)
+    lazy = FRAME_GENERATORS.build("wgangp", num_tasks=2, device=device, seed=0, base_channels=width,
+                                  gp_samples=quarter)
+    gp_quarter = _gan_model_rate(lazy, steps, real, task, device)
     critic = _flops(lambda: gan._critic_step(real, task))  # generator's fake, both critic passes, penalty's backward
     generator = _flops(lambda: gan._generator_step(task))
     return {"pipeline_samples_s": pipeline, "model_samples_s": model, "ratio": pipeline / model, "batch": batch,
             "width": width, "critic_step_flops_per_sample": critic / batch,
+            "gp_samples": quarter, "gp_subset_samples_s": gp_quarter, "gp_subset_vs_full": gp_quarter / model,
             # the samples/s above pay for a generator step every n_critic critic steps: so do these FLOPs
             "flops_per_sample": (critic + generator / gan.n_critic) / batch}
 
@@ -390,6 +402,11 @@ def format_table(r: dict[str, Any]) -> str:
         for kind in ("model", "pipeline"):
             lines.append(f"{label + ' ' + kind + ' GFLOP/s':<34}{f[kind + '_flop_s'] / 1e9:>14.1f}{lim / 1e9:>14.1f}"
                          f"{f[kind + '_ratio']:>8.2f}  ({f['flops_per_sample'] / 1e6:.0f} MFLOP/sample)")
+    w = r["wgangp_critic"]
+    if "gp_subset_samples_s" in w:
+        lines.append(f"{'WGAN-GP critic, penalty on ' + str(w['gp_samples']):<34}{w['gp_subset_samples_s']:>14.1f}"
+                     f"{w['model_samples_s']:>14.1f}{w['gp_subset_vs_full']:>8.2f}  model only vs the whole batch "
+                     f"(generator.gp_samples={w['gp_samples']})")
     pp = r["policy_precision"]
     fp32 = pp["rows"]["fp32"]["model_samples_s"]
     names = {"fp32": "fp32", "channels_last": "channels-last", "bf16": "bf16", "bf16_channels_last": "bf16+ch-last"}

@@ -22,6 +22,13 @@ n_critic = 5, lr 2e-4):
   checkpoint. Batch-norm statistics of the averaged generator are re-estimated at the
   end of every `fit` (the live generator's statistics belong to other weights).
 
+One option for speed (off in the paper's settings):
+
+- `gp_samples`: the gradient penalty on the first `gp_samples` interpolates of each batch instead of all of
+  them. The penalty's double backward is about half of a critic step on a CPU (`experiments/replay/README.md`,
+  section 5); a penalty averaged over a quarter of the batch is the same expectation with more variance, and
+  the Wasserstein terms still see the whole batch. `None` (the paper's) penalises every interpolate.
+
 Two options for learning from a few frames in a few hundred steps (both off in the paper's settings):
 
 - `augment`: differentiable augmentation of everything the critic sees (`crilx.models.diffaugment`),
@@ -110,7 +117,7 @@ class WGANGP(Checkpointed):
     def __init__(
         self, num_tasks: int, device: torch.device | str, seed: int,  # what the registry passes every component
         z_dim: int = 100, base_channels: int = 64,  # networks
-        lambda_gp: float = 10.0, n_critic: int = 5,  # loss
+        lambda_gp: float = 10.0, n_critic: int = 5, gp_samples: int | None = None,  # loss
         lr: float = 2e-4, betas: Sequence[float] = (0.0, 0.9),  # optimiser
         critic_norm: str = "layer", conditioning: str = "projection",  # critic
         augment: Sequence[str] = (), task_bias: bool = False,  # few-frame options (module docstring)
@@ -121,6 +128,9 @@ class WGANGP(Checkpointed):
         self.device = torch.device(device)
         self.z_dim = z_dim
         self.lambda_gp = lambda_gp
+        if gp_samples is not None and gp_samples < 1:
+            raise ValueError(f"gp_samples must be a positive number of interpolates or None (all), got {gp_samples}")
+        self.gp_samples = gp_samples
         self.n_critic = n_critic
         self.ema_decay = ema_decay
         self.bn_recalibration_batches = bn_recalibration_batches
@@ -179,9 +189,10 @@ class WGANGP(Checkpointed):
             fake = self.gen(self._noise(b, self.rng), task)
         real, fake = self._seen(real), self._seen(fake)
         eps = torch.rand(b, 1, 1, 1, generator=self.rng, device=self.device)
-        mixed = (eps * real + (1 - eps) * fake).requires_grad_(True)
+        k = b if self.gp_samples is None else min(b, self.gp_samples)
+        mixed = (eps[:k] * real[:k] + (1 - eps[:k]) * fake[:k]).requires_grad_(True)
         s_real, s_fake = self.critic(torch.cat([real, fake]), task.repeat(2)).split(b)
-        s_mixed = self.critic(mixed, task)  # apart, so that the double backward runs over this third only
+        s_mixed = self.critic(mixed, task[:k])  # apart, so that the double backward runs over these only
         (grad,) = torch.autograd.grad(s_mixed.sum(), mixed, create_graph=True)
         gp = (grad.flatten(1).norm(2, dim=1) - 1).pow(2).mean()
         distance = s_real.mean() - s_fake.mean()

@@ -10,6 +10,7 @@ z_dim: 100
 base_channels: ${budget.gan_width}
 lambda_gp: 10.0
 n_critic: 5
+gp_samples: null        # penalise this many interpolates of each batch (null: all, the paper's); speed only
 lr: 2.0e-4
 betas: [0.0, 0.9]
 critic_norm: layer
