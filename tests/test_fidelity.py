@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from crilx.replay.fidelity import TaskProfile, action_tv, features, identifiability, kid, measure
+from crilx.replay.fidelity import TaskProfile, action_tv, features, identifiability, kid, measure, variety
 from crilx.trajectories import Trajectories
 
 
@@ -39,6 +39,14 @@ def test_identifiability_tells_tasks_apart_and_rejects_noise():
     assert identifiability(features(_noise(40, 8)), 0, {0: real[0]}) is None  # one class: no figure
 
 
+def test_variety_is_zero_for_one_frame_repeated_one_for_real_frames_and_high_for_noise():
+    real = _task_frames((30, 110, 30), 20, 0)
+    assert variety(np.repeat(real[:1], 20, axis=0), real) == 0.0  # a generator that draws the mean scene
+    assert 0.7 < variety(_task_frames((30, 110, 30), 20, 1), real) < 1.4
+    assert variety(_noise(20, 2), real) > 2
+    assert variety(real[:1], real) is None and variety(real, np.repeat(real[:1], 5, axis=0)) is None
+
+
 def test_action_tv_is_zero_for_the_same_histogram_and_large_for_a_skewed_one():
     real = [1, 20, 0, 30, 0, 5, 4]
     assert action_tv([2, 40, 0, 60, 0, 10, 8], real) == 0.0
@@ -57,4 +65,5 @@ def test_measure_reports_every_figure_per_earlier_task():
     profiles = {0: TaskProfile.of(real)}
     g, b = measure(good, heldout, profiles)["0"], measure(bad, heldout, profiles)["0"]
     assert g["kid"] < b["kid"] and g["action_tv"] == 0.0 and b["action_tv"] == 1.0
+    assert g["variety"] is not None and b["variety"] is not None and b["variety"] > g["variety"]
     assert g["stop_rate"] == 1.0 and b["stop_rate"] == 0.0 and g["length_mean"] == g["real_length_mean"] == 20

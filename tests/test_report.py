@@ -350,8 +350,8 @@ def test_an_ideal_near_zero_prints_a_dash_and_says_why(tmp_path):
 
 def test_replay_fidelity_table_from_replay_stats(tmp_path):
     sweep = build_sweep(tmp_path / "s", partial=False)
-    fid = {"kid": 0.5, "identifiability": 0.25, "action_tv": 0.75, "stop_rate": 0.0, "length_mean": 40.0,
-           "real_length_mean": 37.0, "episodes": 20, "frames": 800}
+    fid = {"kid": 0.5, "identifiability": 0.25, "variety": 0.125, "action_tv": 0.75, "stop_rate": 0.0,
+           "length_mean": 40.0, "real_length_mean": 37.0, "episodes": 20, "frames": 800}
     for seed in (1, 2):
         data = results("cril", seed, ACCURACY[("cril", seed)],
                        replay_stats=[{"stage": 0}, {"stage": 1, "fidelity": {"0": fid}}])
@@ -359,8 +359,8 @@ def test_replay_fidelity_table_from_replay_stats(tmp_path):
     out = tmp_path / "out"
     build_report(sweep, out)
     line = next(ln for ln in (out / "fidelity.md").read_text().splitlines() if ln.startswith("| cril"))
-    assert line.split("|")[2:10] == [" 2 ", " reach-v3 ", " 0.500 ", " 0.250 ", " 0.750 ", " 0.000 ", " 40.000 ",
-                                     " 37.000 "]
+    assert line.split("|")[2:11] == [" 2 ", " reach-v3 ", " 0.500 ", " 0.250 ", " 0.125 ", " 0.750 ", " 0.000 ",
+                                     " 40.000 ", " 37.000 "]
 
 
 def test_fidelity_table_keeps_small_kids_readable(tmp_path):

@@ -2,7 +2,7 @@
 
 Computed per stage and earlier task from what the protocol allows: held-out real frames (read for diagnostics,
 recorded in the ledger, never trained on) and a few numbers kept when the task was learned (its action
-histogram and demonstration lengths). Four figures, each cheap:
+histogram and demonstration lengths). Five figures, each cheap:
 
 - `kid`: kernel inception distance between replayed and held-out real frames, over the features of a fixed,
   randomly initialised convolutional network that the framework seeds itself (no downloaded weights; random
@@ -16,6 +16,12 @@ histogram and demonstration lengths). Four figures, each cheap:
   mostly the difference between tasks, which inflated every reach until noise fell inside one, and a
   task's first frames share one scene, so without the floor the features that barely vary over a few
   real frames put every generated frame thousands of reaches away. None with a single class.
+- `variety`: how much the replayed first frames of a task differ from one another, as a share of how much
+  its held-out real first frames do (mean pairwise pixel distance, replayed over real): 1 for replay as varied
+  as the task, 0 for one frame drawn again and again, above 1 for noise. The other figures miss a generator
+  that draws every episode's mean scene: its KID is small and its frames are identified, yet a replayed
+  episode then starts where no real one did, with the object or goal at its average place. A replay of single
+  states (DGR's) is set against real frames of every kind instead.
 - `action_tv`: total-variation distance between the replayed and the real action histogram of the task;
   `stop_rate`: share of replayed episodes that end with the stop action (every real demonstration does);
   `length_mean` beside `real_length_mean`.
@@ -118,6 +124,32 @@ def identifiability(replayed: np.ndarray, task: int, real_by_task: Mapping[int, 
     return float(np.mean(ok))
 
 
+def _mean_pairwise_distance(frames: np.ndarray) -> float:
+    """Row by row, not through a Gram matrix, whose rounding leaves identical frames apart by ~1e-4."""
+    x = frames.reshape(len(frames), -1).astype(np.float64) / 255.0
+    d = [np.sqrt(((x[i] - x[i + 1 :]) ** 2).sum(1)) for i in range(len(x) - 1)]
+    return float(np.concatenate(d).mean())
+
+
+def variety(replayed_firsts: np.ndarray, real_firsts: np.ndarray) -> float | None:
+    """Mean pairwise pixel distance of replayed first frames over that of real ones; None with fewer than 2
+    of either, or real first frames all alike."""
+    if len(replayed_firsts) < 2 or len(real_firsts) < 2:
+        return None
+    real = _mean_pairwise_distance(real_firsts)
+    return None if real == 0 else _mean_pairwise_distance(replayed_firsts) / real
+
+
+def _variety(part: Trajectories, real: Trajectories | None, subsample) -> float | None:
+    """`variety` of a task's replay: its first frames against the real first frames, or, where the replay is
+    single states (every episode one frame long, as DGR's), its states against real frames of every kind."""
+    if real is None or not part.num_episodes:
+        return None
+    if int(part.lengths.max()) == 1:
+        return variety(subsample(part.frames, 64), subsample(real.frames, 64))
+    return variety(subsample(part.first_frames(), 64), real.first_frames())
+
+
 def action_tv(replayed: Sequence[int], real: Sequence[int]) -> float | None:
     """Total-variation distance between two action histograms (counts); None if either is empty."""
     p, q = np.asarray(replayed, float), np.asarray(real, float)
@@ -131,10 +163,10 @@ def measure(replay: Trajectories, heldout: Mapping[int, Trajectories],
     """Per earlier task in `replay`: kid, identifiability, action_tv, stop_rate and lengths (JSON-ready)."""
     rng = np.random.default_rng(seed)
 
-    def subsample(frames: np.ndarray) -> np.ndarray:
-        if len(frames) <= max_frames:
+    def subsample(frames: np.ndarray, most: int = max_frames) -> np.ndarray:
+        if len(frames) <= most:
             return frames
-        return frames[np.sort(rng.choice(len(frames), max_frames, replace=False))]
+        return frames[np.sort(rng.choice(len(frames), most, replace=False))]
 
     real_feats = {t: features(subsample(h.frames)) for t, h in heldout.items()}
     out: dict[str, dict] = {}
@@ -146,6 +178,7 @@ def measure(replay: Trajectories, heldout: Mapping[int, Trajectories],
         out[str(task)] = {
             "kid": kid(feats, real_feats[task]) if task in real_feats else None,
             "identifiability": identifiability(feats, task, real_feats),
+            "variety": _variety(part, heldout.get(task), subsample),
             "action_tv": None if prof is None else action_tv(np.bincount(part.actions, minlength=NUM_ACTIONS),
                                                               prof.actions),
             "stop_rate": float(np.mean(last == STOP)) if part.num_episodes else None,

@@ -174,7 +174,7 @@ def _fidelity_series(data: ReportData) -> dict[str, dict[str, list[tuple[int, fl
         for r in s.runs:
             for stage, per_task in r.fidelity:
                 for f in per_task.values():
-                    for key, _ in readouts.FIDELITY[:4]:
+                    for key in readouts.FIDELITY_PLOTTED:
                         if f.get(key) is not None:
                             out.setdefault(method, {}).setdefault(key, []).append((stage + 1, f[key]))
     return out
@@ -217,7 +217,8 @@ def _write_figures(out: Path, data: ReportData) -> list[Path]:
         written += figures.save_figure(fig, out, "success_matrix", formats=("png",))
     series = _fidelity_series(data)
     if series:
-        fig = figures.fidelity_figure(series, readouts.FIDELITY[:4])
+        plotted = [(k, h) for k, h in readouts.FIDELITY if k in readouts.FIDELITY_PLOTTED]
+        fig = figures.fidelity_figure(series, plotted)
         written += figures.save_figure(fig, out, "fidelity", formats=("png",))
     return written
 

@@ -206,8 +206,10 @@ def fidelity_figure(series: dict[str, dict[str, list[tuple[int, float]]]],
         ax.set_title(title, fontsize=10)
         ax.set_xlabel("before task")
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))
-        if key != "kid":
+        if key not in ("kid", "variety"):
             ax.set_ylim(-0.03, 1.03)  # shares and distances of distributions
+        if key == "variety":
+            ax.axhline(1.0, color="0.6", linewidth=0.8, linestyle="--")  # as varied as the real first frames
         ax.grid(color="0.9", linewidth=0.6)
         ax.spines[["top", "right"]].set_visible(False)
     axes[0].legend(fontsize=8, frameon=False)

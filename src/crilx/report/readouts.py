@@ -188,8 +188,10 @@ def budget_table(runs_by_method: Mapping[str, Sequence[Run]]) -> str:
     return "\n".join(lines) + "\n"
 
 
-FIDELITY = (("kid", "KID ↓"), ("identifiability", "task identified ↑"), ("action_tv", "action TV ↓"),
-            ("stop_rate", "stop rate"), ("length_mean", "length"), ("real_length_mean", "real length"))
+FIDELITY = (("kid", "KID ↓"), ("identifiability", "task identified ↑"), ("variety", "first-frame variety (real 1)"),
+            ("action_tv", "action TV ↓"), ("stop_rate", "stop rate"), ("length_mean", "length"),
+            ("real_length_mean", "real length"))
+FIDELITY_PLOTTED = ("kid", "identifiability", "variety", "action_tv", "stop_rate")  # the per-stage panels
 
 
 def _figure(v: float) -> str:
@@ -222,7 +224,9 @@ def fidelity_table(runs_by_method: Mapping[str, Sequence[Run]], tasks: Sequence[
     lines += ["", "Measured on what was replayed before each task, against the replayed task's held-out real frames "
               "(diagnostics only): KID over a fixed random conv net's features (0 = same distribution); the share "
               "of replayed frames a nearest-mean classifier fitted on held-out real frames of every learned task "
-              "assigns to the replayed task; total-variation distance of the replayed action histogram from the "
+              "assigns to the replayed task; how much the replayed first frames differ from one another against the "
+              "real ones (mean pairwise pixel distance, replayed over real: 0 = one frame repeated, 1 = as varied as "
+              "the task, '—' for runs from before it was measured); total-variation distance of the replayed action histogram from the "
               "real one; the share of replayed episodes ending with stop (1.0 for real demonstrations); mean "
               "replayed length beside the real mean. Mean over seeds."]
     return "\n".join(lines) + "\n"
