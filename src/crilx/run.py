@@ -29,6 +29,7 @@ from crilx.loggers import build_logger
 from crilx.models.dcgan import num_bytes
 from crilx.models.policy import POLICIES
 from crilx.replay import build_replay
+from crilx.runlock import holding
 from crilx.sources import source_of
 from crilx.stream import TaskStream
 from crilx.train.augment import AugmentConfig
@@ -100,6 +101,11 @@ def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     """Run (or resume, or skip if finished) the continual experiment that `cfg` describes, in `run_dir`."""
     validate(cfg)
     run_dir = Path(run_dir)
+    with holding(run_dir):
+        return _train(cfg, run_dir)
+
+
+def _train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     results_path = run_dir / "results.json"
     digest = config_digest(cfg)
     done = _finished(results_path, digest, run_dir)

@@ -85,11 +85,15 @@ def _one_line(e: Exception) -> str:
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")
 def _app(cfg: DictConfig) -> None:
-    from crilx.run import train
+    from crilx.run import RunConflictError, train
+    from crilx.runlock import RunInUseError
 
     run_dir = Path(HydraConfig.get().runtime.output_dir)
     try:
         out = train(cfg, run_dir)
+    except (RunConflictError, RunInUseError) as e:
+        print(f"crilx: error: {e}", file=sys.stderr)
+        sys.exit(2)
     except OSError as e:
         line = path_error(e, {"out_root": cfg.out_root, "data.root": cfg.data.root})
         if line is None:
