@@ -140,14 +140,19 @@ def variety(replayed_firsts: np.ndarray, real_firsts: np.ndarray) -> float | Non
     return None if real == 0 else _mean_pairwise_distance(replayed_firsts) / real
 
 
-def _variety(part: Trajectories, real: Trajectories | None, subsample) -> float | None:
+def _variety(part: Trajectories, real: Trajectories | None, rng: np.random.Generator, most: int = 64) -> float | None:
     """`variety` of a task's replay: its first frames against the real first frames, or, where the replay is
-    single states (every episode one frame long, as DGR's), its states against real frames of every kind."""
+    single states (every episode one frame long, as DGR's), its states against real frames of every kind.
+    Its own random stream, so the other figures' subsamples are those they always were."""
     if real is None or not part.num_episodes:
         return None
+
+    def some(frames: np.ndarray) -> np.ndarray:
+        return frames if len(frames) <= most else frames[np.sort(rng.choice(len(frames), most, replace=False))]
+
     if int(part.lengths.max()) == 1:
-        return variety(subsample(part.frames, 64), subsample(real.frames, 64))
-    return variety(subsample(part.first_frames(), 64), real.first_frames())
+        return variety(some(part.frames), some(real.frames))
+    return variety(some(part.first_frames()), real.first_frames())
 
 
 def action_tv(replayed: Sequence[int], real: Sequence[int]) -> float | None:
@@ -160,13 +165,15 @@ def action_tv(replayed: Sequence[int], real: Sequence[int]) -> float | None:
 
 def measure(replay: Trajectories, heldout: Mapping[int, Trajectories],
             profiles: Mapping[int, TaskProfile], max_frames: int = 512, seed: int = 0) -> dict[str, dict]:
-    """Per earlier task in `replay`: kid, identifiability, action_tv, stop_rate and lengths (JSON-ready)."""
+    """Per earlier task in `replay`: kid, identifiability, variety, action_tv, stop_rate and lengths (JSON-ready)."""
     rng = np.random.default_rng(seed)
 
-    def subsample(frames: np.ndarray, most: int = max_frames) -> np.ndarray:
-        if len(frames) <= most:
+    variety_rng = np.random.default_rng([seed, 1])
+
+    def subsample(frames: np.ndarray) -> np.ndarray:
+        if len(frames) <= max_frames:
             return frames
-        return frames[np.sort(rng.choice(len(frames), most, replace=False))]
+        return frames[np.sort(rng.choice(len(frames), max_frames, replace=False))]
 
     real_feats = {t: features(subsample(h.frames)) for t, h in heldout.items()}
     out: dict[str, dict] = {}
@@ -178,7 +185,7 @@ def measure(replay: Trajectories, heldout: Mapping[int, Trajectories],
         out[str(task)] = {
             "kid": kid(feats, real_feats[task]) if task in real_feats else None,
             "identifiability": identifiability(feats, task, real_feats),
-            "variety": _variety(part, heldout.get(task), subsample),
+            "variety": _variety(part, heldout.get(task), variety_rng),
             "action_tv": None if prof is None else action_tv(np.bincount(part.actions, minlength=NUM_ACTIONS),
                                                               prof.actions),
             "stop_rate": float(np.mean(last == STOP)) if part.num_episodes else None,
