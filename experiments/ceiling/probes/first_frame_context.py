@@ -2,10 +2,12 @@
 
 The reach goal's dot is hidden under the gripper for the last 11.7 cm of the level legs (`reach_dot.py`), so a
 policy that sees only the current frame must guess from the arm's pose where the dot was. In the first frame the
-arm is in its start pose and the dot is in view. This probe trains two policies the same way (the trainer, the
-augmentation, the budget of the quick preset: 30 epochs at batch 32, the same seed), one on the frame alone (the
-paper's CNN) and one on the frame stacked with its episode's first frame (the same CNN with six input channels),
-and rolls both out on the run's 30 evaluation resets with the stop rule p(stop) >= 0.9.
+arm is in its start pose and the dot is in view. This probe trains two policies the same way, in one loop of its
+own (`Trajectories` holds three-channel frames only, so `PolicyTrainer` cannot take the stacked input): the
+trainer's augmentation, Adam at 1e-3, uniform batches of 32 (one task, so the same as the trainer's balanced
+sampler), the quick preset's 30 epochs, the same seed. One policy sees the frame alone (the paper's CNN), the
+other the frame stacked with its episode's first frame (the same CNN with six input channels). Both are rolled
+out on the run's 30 evaluation resets with the stop rule p(stop) >= 0.9.
 
 usage: python first_frame_context.py TASK VARIANT [EPOCHS] [SEED]     VARIANT: frame | context
 Reads the quick preset's demonstrations through $CRILX_DATA; prints one JSON line.
@@ -19,7 +21,6 @@ import time
 
 import numpy as np
 import torch
-
 import torch.nn.functional as F
 
 from crilx.config import compose_config
@@ -32,6 +33,7 @@ from crilx.sim.env import DiscreteEnv
 from crilx.sim.rollout import rollout
 from crilx.sources import spec_for_task
 from crilx.train.augment import AugmentConfig, augment
+from crilx.trajectories import Trajectories
 
 CAPS = {"reach-v3": 80}
 
@@ -42,18 +44,10 @@ class ContextCNN(CNNPolicy):
     extra_channels = 3
 
 
-def inputs(frames: np.ndarray, ends: np.ndarray, context: bool) -> torch.Tensor:
-    """(N, C, 64, 64) uint8: each frame, stacked with its episode's first frame when `context`."""
-    x = torch.from_numpy(np.ascontiguousarray(frames)).permute(0, 3, 1, 2)
-    if not context:
-        return x
-    lengths = np.diff(np.concatenate([[0], ends]))
-    first = np.repeat(np.concatenate([[0], ends[:-1]]), lengths)
-    return torch.cat([x, x[first]], 1)
-
-
-def to_float(x: torch.Tensor) -> torch.Tensor:
-    return x.float() / 127.5 - 1.0
+def inputs(t: Trajectories, context: bool) -> torch.Tensor:
+    """(N, 64, 64, C) uint8: each frame, stacked with its episode's first frame when `context`."""
+    x = torch.from_numpy(np.ascontiguousarray(t.frames))
+    return torch.cat([x, x[np.repeat(t.episode_starts, t.lengths)]], -1) if context else x
 
 
 def main() -> None:
@@ -66,8 +60,8 @@ def main() -> None:
     demos = DemoStore(cfg.data.root).load(spec_for_task(task, cfg))
     train_ids, held_ids = split_episodes(demos.num_episodes, int(cfg.data.heldout_episodes), int(cfg.data.split_seed))
     train, held = demos.select(train_ids), demos.select(held_ids)
-    x_train, y_train = inputs(train.frames, train.episode_ends, context), torch.from_numpy(train.actions)
-    x_held, y_held = inputs(held.frames, held.episode_ends, context), torch.from_numpy(held.actions)
+    x_train, y_train = inputs(train, context), torch.from_numpy(train.actions)
+    x_held, y_held = inputs(held, context), torch.from_numpy(held.actions)
     torch.manual_seed(seed)
     policy = ContextCNN() if context else CNNPolicy()
     opt = torch.optim.Adam(policy.parameters(), lr=1e-3)
@@ -77,14 +71,14 @@ def main() -> None:
     policy.train()
     for _ in range(steps):
         idx = torch.randint(len(x_train), (32,), generator=g)
-        loss = F.cross_entropy(policy(augment(to_float(x_train[idx]), AugmentConfig(), g)), y_train[idx])
+        loss = F.cross_entropy(policy(augment(uint8_to_float(x_train[idx]), AugmentConfig(), g)), y_train[idx])
         opt.zero_grad(set_to_none=True)
         loss.backward()
         opt.step()
     train_s = time.time() - t0
     policy.eval()
     with torch.inference_mode():
-        acc = float((policy(to_float(x_held)).argmax(1) == y_held).float().mean())
+        acc = float((policy(uint8_to_float(x_held)).argmax(1) == y_held).float().mean())
     first: list[torch.Tensor] = []
 
     @torch.inference_mode()
