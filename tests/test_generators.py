@@ -171,5 +171,7 @@ def test_gradient_penalty_on_a_subset_of_the_batch():
     a, b = full.fit(frames, tasks, steps=3, batch_size=8), whole.fit(frames, tasks, steps=3, batch_size=8)
     assert a["loss_d"] == b["loss_d"] and a["gp"] == b["gp"]
     assert gen.fit(frames, tasks, steps=1, batch_size=8)["gp"] >= 0
+    fewer = _build("wgangp", gp_samples=3).fit(frames, tasks, steps=3, batch_size=8)
+    assert fewer["gp"] != a["gp"] and fewer["loss_d"] != a["loss_d"]  # the subset is what the penalty sees
     with pytest.raises(ValueError, match="gp_samples must be a positive number"):
         _build("wgangp", gp_samples=0)

@@ -230,9 +230,9 @@ def bench_wgangp(steps: int, batch: int, device: torch.device, width: int) -> di
     task = torch.randint(0, 2, (batch,), device=device)
     model = _gan_model_rate(gan, steps, real, task, device)
     quarter = max(1, batch // 4)
-    lazy = FRAME_GENERATORS.build("wgangp", num_tasks=2, device=device, seed=0, base_channels=width,
-                                  gp_samples=quarter)
-    gp_quarter = _gan_model_rate(lazy, steps, real, task, device)
+    subset = FRAME_GENERATORS.build("wgangp", num_tasks=2, device=device, seed=0, base_channels=width,
+                                    gp_samples=quarter)
+    gp_quarter = _gan_model_rate(subset, steps, real, task, device)
     critic = _flops(lambda: gan._critic_step(real, task))  # generator's fake, both critic passes, penalty's backward
     generator = _flops(lambda: gan._generator_step(task))
     return {"pipeline_samples_s": pipeline, "model_samples_s": model, "ratio": pipeline / model, "batch": batch,
