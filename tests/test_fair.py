@@ -51,6 +51,8 @@ def test_generative_methods_get_equal_budgets_and_replay_equal_frames(tmp_path):
     gen = {m: r["spent"]["models"]["generator"] for m, r in runs.items()}
     steps = runs["cril"]["config"]["budget"]["generator_steps"]
     assert all(g["updates"] == steps and g["samples"] == steps * 26 for g in gen.values()), gen  # one stage fits
+    # the GANs' own generator updates are recorded beside the critic's (counts: test_generators, test_mocogan)
+    assert all(0 <= g["generator_updates"] <= g["updates"] for g in gen.values()), gen
     assert runs["cril"]["spent"]["models"]["predictor"]["updates"] > 0
     # dgr replays, per earlier task, new demonstrations x that task's mean demonstration length
     cfg = runs["dgr"]["config"]

@@ -8,7 +8,7 @@ import torch
 
 from crilx.frames import to_numpy, to_tensor
 from crilx.models import FRAME_GENERATORS
-from crilx.models.wgangp import ConditionalCritic
+from crilx.models.wgangp import ConditionalCritic, group_std
 
 torch.set_num_threads(1)
 CPU = torch.device("cpu")
@@ -175,3 +175,52 @@ def test_gradient_penalty_on_a_subset_of_the_batch():
     assert fewer["gp"] != a["gp"] and fewer["loss_d"] != a["loss_d"]  # the subset is what the penalty sees
     with pytest.raises(ValueError, match="gp_samples must be a positive number"):
         _build("wgangp", gp_samples=0)
+
+
+def test_group_std_is_the_spread_within_each_group():
+    h = torch.tensor([[1.0, 5.0], [3.0, 5.0], [7.0, 0.0], [7.0, 4.0]])
+    got = group_std(h, torch.tensor([0, 0, 1, 1]))
+    assert torch.allclose(got, torch.tensor([[1.0, 0.0], [1.0, 0.0], [0.0, 2.0], [0.0, 2.0]]), atol=1e-3)
+    alone = group_std(h, torch.tensor([0, 1, 2, 3]))  # a group of one sample has no spread, real or fake
+    assert torch.allclose(alone, torch.zeros_like(h), atol=1e-3)
+
+
+@pytest.mark.parametrize("batch_std", ["mean", "features"])
+def test_critic_batch_std_scores_a_frame_by_its_groups_spread(batch_std):
+    torch.manual_seed(0)
+    critic = ConditionalCritic(num_tasks=2, base=8, batch_std=batch_std)
+    torch.nn.init.normal_(critic.head.weight)
+    x, task = torch.randn(4, 3, 64, 64), torch.tensor([0, 0, 1, 1])
+    base = critic(x, task)
+    same = x.clone()
+    same[1] = x[0]  # task 0's two frames collapse into one
+    collapsed = critic(same, task)
+    assert not torch.allclose(base[0], collapsed[0])  # a frame's score depends on its task's spread
+    assert torch.allclose(base[2:], collapsed[2:])  # and not on another group's frames
+    apart = critic(same, task, torch.tensor([0, 1, 2, 3]))  # groups of one: no spread to see
+    assert torch.allclose(apart[0], critic(same[:1], task[:1], torch.tensor([0])))
+    plain = ConditionalCritic(num_tasks=2, base=8)
+    assert torch.allclose(plain(same, task)[0], plain(x, task)[0])  # the paper's critic scores frames alone
+
+
+def test_wgangp_with_batch_std_trains_resumes_and_refuses_unknown_kinds():
+    frames, tasks = _data()
+    straight = _build("wgangp", batch_std="features")
+    straight.fit(frames, tasks, steps=4, batch_size=8)
+    expected = straight.fit(frames, tasks, steps=4, batch_size=8)
+    first = _build("wgangp", batch_std="features")
+    first.fit(frames, tasks, steps=4, batch_size=8)
+    resumed = _build("wgangp", seed=9, batch_std="features")
+    resumed.load_state_dict(copy.deepcopy(first.state_dict()))
+    assert resumed.fit(frames, tasks, steps=4, batch_size=8)["loss_d"] == expected["loss_d"]
+    assert np.isfinite(expected["gp"]) and expected["loss_d"] != _build("wgangp").fit(frames, tasks, 8, 8)["loss_d"]
+    with pytest.raises(ValueError, match="unknown critic batch_std 'std'; known: none, mean, features"):
+        _build("wgangp", batch_std="std")
+
+
+@pytest.mark.parametrize("n_critic,steps,want", [(5, 10, [2, 2]), (3, 5, [1, 2])])
+def test_wgangp_summary_counts_its_generator_updates_across_fits(n_critic, steps, want):
+    frames, tasks = _data()
+    gen = _build("wgangp", n_critic=n_critic)
+    got = [gen.fit(frames, tasks, steps=steps, batch_size=8)["generator_updates"] for _ in range(2)]
+    assert got == want and gen.generator_steps == sum(want)  # every n_critic-th critic update, counted over fits

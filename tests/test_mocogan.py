@@ -188,7 +188,8 @@ def test_memory_counts_what_is_kept_between_tasks() -> None:
 
 def test_the_ema_generator_stays_out_of_every_graph(trajs: Trajectories) -> None:
     model = build()
-    model.fit(trajs, steps=10, batch_size=2)  # n_critic 5: two generator updates, two EMA updates
+    out = model.fit(trajs, steps=10, batch_size=2)  # a generator (and EMA) update every n_critic-th step
+    assert out["generator_updates"] == 10 // model.cfg.n_critic > 1  # recorded beside the critic's updates
     params = list(model.generator_ema.parameters())
     assert all(p.grad_fn is None and not p.requires_grad and p.is_leaf for p in params)
 

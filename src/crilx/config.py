@@ -182,6 +182,7 @@ class WGANGPSchema(FitSchema):
     betas: list[float] = MISSING
     critic_norm: str = MISSING
     conditioning: str = MISSING
+    batch_std: str = "none"
     ema_decay: float = MISSING
     augment: list[str] = field(default_factory=list)
     task_bias: bool = False

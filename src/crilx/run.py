@@ -234,8 +234,8 @@ def _spent_totals(stages: list[dict[str, Any]], seconds: float) -> dict[str, Any
     for st in stages:
         for name, used in st["models"].items():
             tot = models.setdefault(name, {"updates": 0, "samples": 0, "seconds": 0.0})
-            for k in tot:
-                tot[k] += used.get(k, 0)
+            for k, v in used.items():
+                tot[k] = tot.get(k, 0) + v
     frames: dict[str, list[int]] = {}
     for st in stages:
         for t, f in st["replay_frames_per_task"].items():

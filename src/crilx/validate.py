@@ -173,7 +173,16 @@ def check_components(cfg: DictConfig) -> None:
             registry.get(node.name)
         except UnknownComponentError as e:
             raise ConfigError(f"{group}.name: {e}") from None
+        check_choices(group, node, registry.get(node.name))
     check_pairing(cfg)
+
+
+def check_choices(group: str, node: DictConfig, component: type) -> None:
+    """Settings that name one of a few kinds (a component's `CHOICES`), checked before it is built."""
+    for key, allowed in getattr(component, "CHOICES", {}).items():
+        value = node.get(key)
+        if value is not None and value not in allowed:
+            raise ConfigError(f"{group}.{key}={value} is unknown for {group}={node.name}; allowed: {', '.join(allowed)}")
 
 
 def check_pairing(cfg: DictConfig) -> None:

@@ -190,11 +190,13 @@ class MoCoGAN:
                        torch.as_tensor(trajs.frame_task(), device=self.device))
         for m in self._modules():
             m.train()
+        before = self._generator_steps
         out = self.loop.run(
             lambda step: self._train_step(bank, batch_size), steps, self._clips(batch_size), progress=progress, log=log,
             finish=lambda: self._recalibrate_ema(bank, batch_size), first_step=self._step,
         )
         out["samples"] = out["updates"] * self._clips(batch_size) * self.cfg.clip_len  # real frames scored
+        out["generator_updates"] = self._generator_steps - before
         return out
 
     def _train_step(self, bank: EpisodeBank, batch: int) -> dict[str, float]:

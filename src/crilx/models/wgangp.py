@@ -29,7 +29,7 @@ One option for speed (off in the paper's settings):
   section 5); a penalty averaged over a quarter of the batch is the same expectation with more variance, and
   the Wasserstein terms still see the whole batch. `None` (the paper's) penalises every interpolate.
 
-Two options for learning from a few frames in a few hundred steps (both off in the paper's settings):
+Three options for learning from a few frames in a few hundred steps (all off in the paper's settings):
 
 - `augment`: differentiable augmentation of everything the critic sees (`crilx.models.diffaugment`),
   so that it cannot memorise the 20 first frames of a task.
@@ -38,6 +38,10 @@ Two options for learning from a few frames in a few hundred steps (both off in t
   walls) is the same in every episode; with the bias the generator draws it from its first step and its
   weights only have to learn what varies (where the object or goal is). It is a generator parameter
   (counted in `memory_bytes`), not kept data: it is trained like every other.
+- `batch_std`: the critic sees how much the features of each task's frames in a batch spread
+  (`ConditionalCritic`). With the task bias, a generator that has learned only the bias draws the task's mean
+  scene for every z (variety about 0.35 of the real first frames at the quick budget); the spread is what tells
+  that collapse apart from real frames, and its gradient pushes the generator's samples apart.
 """
 
 from __future__ import annotations
@@ -83,28 +87,62 @@ class ConditionalGenerator(nn.Module):
         return torch.tanh(pre if self.task_bias is None else self.task_bias(pre, task))
 
 
-class ConditionalCritic(nn.Module):
-    """forward: images (B, 3, 64, 64), task (B,) int -> (B,) unbounded score (no sigmoid)."""
+BATCH_STD = ("none", "mean", "features")
+CONDITIONINGS = ("projection", "planes")
+CRITIC_NORMS = ("layer", "none")
 
-    def __init__(self, num_tasks: int, base: int, norm: str = "layer", conditioning: str = "projection") -> None:
+
+def group_std(h: torch.Tensor, group: torch.Tensor) -> torch.Tensor:
+    """h (B, D), group (B,) int -> (B, D): each feature's standard deviation over the samples of the row's group.
+
+    Why per group: a critic batch mixes tasks, and real and fake halves; the spread that tells a collapsed
+    generator from real data is the spread *within* one task's real frames against within its fakes. A group of
+    one sample has spread 0, real or fake alike."""
+    ids, inv = torch.unique(group, return_inverse=True)
+    member = one_hot(inv, len(ids))  # (B, G)
+    count = member.sum(0).clamp_min(1.0)[:, None]
+    mean = member.T @ h / count
+    var = member.T @ (h - mean[inv]).pow(2) / count
+    return (var + 1e-8).sqrt()[inv]
+
+
+class ConditionalCritic(nn.Module):
+    """forward: images (B, 3, 64, 64), task (B,) int, group (B,) int or None -> (B,) unbounded score (no sigmoid).
+
+    `batch_std` (off in the paper's settings) gives the head the spread of the critic's features over the
+    samples of each row's group (`group_std`; `group` defaults to the task): "mean" one number (ProGAN's
+    minibatch standard deviation), "features" one per feature, so that the critic can score how much a batch
+    of one task varies, and where, and a generator that draws one frame per task loses to the real frames."""
+
+    def __init__(
+        self, num_tasks: int, base: int, norm: str = "layer", conditioning: str = "projection", batch_std: str = "none"
+    ) -> None:
         super().__init__()
         if norm == "batch":
             raise ValueError("a WGAN-GP critic may not use batch norm: the gradient penalty is per sample")
-        if conditioning not in ("projection", "planes"):
-            raise ValueError(f"unknown critic conditioning '{conditioning}'; known: planes, projection")
+        if conditioning not in CONDITIONINGS:
+            raise ValueError(f"unknown critic conditioning '{conditioning}'; known: {', '.join(CONDITIONINGS)}")
+        if batch_std not in BATCH_STD:
+            raise ValueError(f"unknown critic batch_std '{batch_std}'; known: {', '.join(BATCH_STD)}")
         self.num_tasks = num_tasks
         self.conditioning = conditioning
+        self.batch_std = batch_std
         in_ch = 3 + (num_tasks if conditioning == "planes" else 0)
         self.encoder = DCGANEncoder(in_ch, base, norm=norm)
-        self.head = nn.Linear(self.encoder.feature_dim, 1)
+        extra = {"none": 0, "mean": 1, "features": self.encoder.feature_dim}[batch_std]
+        self.head = nn.Linear(self.encoder.feature_dim + extra, 1)
         self.embed = nn.Embedding(num_tasks, self.encoder.feature_dim) if conditioning == "projection" else None
 
-    def forward(self, images: torch.Tensor, task: torch.Tensor) -> torch.Tensor:
+    def forward(self, images: torch.Tensor, task: torch.Tensor, group: torch.Tensor | None = None) -> torch.Tensor:
         if self.conditioning == "planes":
             planes = one_hot(task, self.num_tasks)[:, :, None, None].expand(-1, -1, *images.shape[2:])
             images = torch.cat([images, planes], 1)
         h = self.encoder(images).flatten(1)
-        score = self.head(h).squeeze(1)
+        seen = h
+        if self.batch_std != "none":
+            spread = group_std(h, task if group is None else group)
+            seen = torch.cat([h, spread.mean(1, keepdim=True) if self.batch_std == "mean" else spread], 1)
+        score = self.head(seen).squeeze(1)
         if self.embed is not None:
             score = score + (self.embed(task) * h).sum(1)
         return score
@@ -114,12 +152,14 @@ class ConditionalCritic(nn.Module):
 class WGANGP(Checkpointed):
     """The frame-generator role (see `crilx.models.registry.FrameGenerator`) filled by a conditional WGAN-GP."""
 
+    CHOICES = {"conditioning": CONDITIONINGS, "critic_norm": CRITIC_NORMS, "batch_std": BATCH_STD}  # for validate
+
     def __init__(
         self, num_tasks: int, device: torch.device | str, seed: int,  # what the registry passes every component
         z_dim: int = 100, base_channels: int = 64,  # networks
         lambda_gp: float = 10.0, n_critic: int = 5, gp_samples: int | None = None,  # loss
         lr: float = 2e-4, betas: Sequence[float] = (0.0, 0.9),  # optimiser
-        critic_norm: str = "layer", conditioning: str = "projection",  # critic
+        critic_norm: str = "layer", conditioning: str = "projection", batch_std: str = "none",  # critic
         augment: Sequence[str] = (), task_bias: bool = False,  # few-frame options (module docstring)
         ema_decay: float = 0.999, bn_recalibration_batches: int = 8, sample_batch: int = 256,  # averaged copy, sampling
         snapshot_every: int = 100, log_every: int = 50,  # the fit loop's: guard snapshots, log records
@@ -140,7 +180,9 @@ class WGANGP(Checkpointed):
             seed, lambda: dcgan_initialised(ConditionalGenerator(z_dim, num_tasks, base_channels, task_bias))
         ).to(self.device)
         self.critic = seeded(
-            seed + 1, lambda: dcgan_initialised(ConditionalCritic(num_tasks, base_channels, critic_norm, conditioning))
+            seed + 1, lambda: dcgan_initialised(
+                ConditionalCritic(num_tasks, base_channels, critic_norm, conditioning, batch_std)
+            )
         ).to(self.device)
         self.gen_ema = copy.deepcopy(self.gen)
         self.gen_ema.requires_grad_(False).eval()
@@ -159,14 +201,17 @@ class WGANGP(Checkpointed):
     # -- training --------------------------------------------------------------
     def fit(self, frames: np.ndarray, task_ids: np.ndarray, steps: int, batch_size: int,
             progress: bool = False, log: LogFn | None = None) -> dict:
-        """`steps` critic updates on frames (N, 64, 64, 3) uint8 with task_ids (N,); see the module docstring."""
+        """`steps` critic updates on frames (N, 64, 64, 3) uint8 with task_ids (N,); see the module docstring.
+        The summary's `updates` are the critic's; `generator_updates` the generator's among them."""
         data, tasks = frames_with_tasks(frames, task_ids, self.device)
         seed_task_bias(self.gen, self.gen_ema, data, tasks)
         self.gen.train()
         self.critic.train()
         finish = partial(self._recalibrate_ema, tasks, batch_size)
         step = partial(self._train_step, data, tasks, batch_size)
-        return self.loop.run(step, steps, batch_size, progress=progress, log=log, finish=finish)
+        before = self.generator_steps
+        out = self.loop.run(step, steps, batch_size, progress=progress, log=log, finish=finish)
+        return {**out, "generator_updates": self.generator_steps - before}
 
     def _train_step(
         self, data: torch.Tensor, tasks: torch.Tensor, batch_size: int, step: int
@@ -191,7 +236,8 @@ class WGANGP(Checkpointed):
         eps = torch.rand(b, 1, 1, 1, generator=self.rng, device=self.device)
         k = b if self.gp_samples is None else min(b, self.gp_samples)
         mixed = (eps[:k] * real[:k] + (1 - eps[:k]) * fake[:k]).requires_grad_(True)
-        s_real, s_fake = self.critic(torch.cat([real, fake]), task.repeat(2)).split(b)
+        halves = torch.cat([task, task + self.num_tasks])  # real and fake are apart for the critic's batch spread
+        s_real, s_fake = self.critic(torch.cat([real, fake]), task.repeat(2), halves).split(b)
         s_mixed = self.critic(mixed, task[:k])  # apart, so that the double backward runs over these only
         (grad,) = torch.autograd.grad(s_mixed.sum(), mixed, create_graph=True)
         gp = (grad.flatten(1).norm(2, dim=1) - 1).pow(2).mean()

@@ -38,9 +38,11 @@ class FitBudget:
 
     def spent(self, summary: dict) -> dict[str, float]:
         """What one fit really consumed, from its summary: updates made (rolled-back ones excluded; critic
-        updates for a GAN), real frames scored in them, wall seconds."""
+        updates for a GAN, and then its generator's own `generator_updates`), real frames scored in them, wall
+        seconds."""
+        own = {"generator_updates": int(summary["generator_updates"])} if "generator_updates" in summary else {}
         return {"updates": int(summary["updates"]), "samples": int(summary["samples"]),
-                "seconds": float(summary.get("seconds", 0.0))}
+                "seconds": float(summary.get("seconds", 0.0)), **own}
 
 
 def build_part(

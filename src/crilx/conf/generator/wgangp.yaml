@@ -15,6 +15,7 @@ lr: 2.0e-4
 betas: [0.0, 0.9]
 critic_norm: layer
 conditioning: projection
+batch_std: none         # the critic sees each task's feature spread in a batch: none (the paper's), mean, features
 ema_decay: 0.999
 augment: []             # differentiable augmentation of what the critic sees: color, translation, cutout
 task_bias: ${budget.gan_task_bias}   # a per-task output-bias image set from the task's mean real frame
