@@ -85,3 +85,6 @@ hydra:
     subdir: ${method.name}/seed=${seed}
   job:
     chdir: false
+  # each command's Hydra record (config, overrides) in a folder of its own, so that a resume keeps the history and
+  # a command refused because another holds the run folder (crilx.runlock) overwrites nothing of the holder's
+  output_subdir: .hydra/${now:%Y%m%d-%H%M%S-%f}
