@@ -47,12 +47,13 @@ def test_offline_model_makes_as_many_policy_updates_as_a_sequential_method(tmp_p
 
 def test_generative_methods_get_equal_budgets_and_replay_equal_frames(tmp_path):
     # 26 frames a step = 2 clips of 13 for MoCoGAN, so the measured spend can match exactly
-    runs = {m: run_tiny(tmp_path / m, m, *FAST, "budget.generator_batch=26") for m in ("cril", "dgr", "tdgr")}
+    # 4 critic steps at n_critic 2: two generator updates for every GAN
+    runs = {m: run_tiny(tmp_path / m, m, *FAST, "budget.generator_batch=26", "budget.generator_steps=4",
+                        "generator.n_critic=2") for m in ("cril", "dgr", "tdgr")}
     gen = {m: r["spent"]["models"]["generator"] for m, r in runs.items()}
     steps = runs["cril"]["config"]["budget"]["generator_steps"]
     assert all(g["updates"] == steps and g["samples"] == steps * 26 for g in gen.values()), gen  # one stage fits
-    # the GANs' own generator updates are recorded beside the critic's (counts: test_generators, test_mocogan)
-    assert all(0 <= g["generator_updates"] <= g["updates"] for g in gen.values()), gen
+    assert all(g["generator_updates"] == steps // 2 for g in gen.values()), gen  # recorded beside the critic's
     assert runs["cril"]["spent"]["models"]["predictor"]["updates"] > 0
     # dgr replays, per earlier task, new demonstrations x that task's mean demonstration length
     cfg = runs["dgr"]["config"]
@@ -127,3 +128,18 @@ def test_rollouts_after_the_last_task_only_keep_one_row_of_s_per_stage(tmp_path)
     out = run_tiny(tmp_path, "finetune", "eval.episodes=0", "eval.final_episodes=2")
     assert len(out["success"]) == len(out["accuracy"]) == 2
     assert out["success"][0] == [None, None] and all(v is not None for v in out["success"][1])
+
+
+def test_a_figure_that_only_some_stages_record_gets_no_total():
+    """A run resumed across the version that added `generator_updates` has it for its later stages only: a sum
+    over those would pass for the run's whole spend, so the total leaves it out and keeps the per-stage figures."""
+    from crilx.run import _spent_totals
+
+    old = {"updates": 5, "samples": 40, "seconds": 1.0}
+    stages = [{"models": {"generator": old}, "replay_frames_per_task": {}, "policy_updates": 1, "policy_samples": 8},
+              {"models": {"generator": {**old, "generator_updates": 1}}, "replay_frames_per_task": {},
+               "policy_updates": 1, "policy_samples": 8}]
+    got = _spent_totals(stages, 3.0)["models"]["generator"]
+    assert got == {"updates": 10, "samples": 80, "seconds": 2.0}
+    both = _spent_totals([stages[1], stages[1]], 3.0)["models"]["generator"]
+    assert both["generator_updates"] == 2

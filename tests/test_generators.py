@@ -213,7 +213,10 @@ def test_wgangp_with_batch_std_trains_resumes_and_refuses_unknown_kinds():
     resumed = _build("wgangp", seed=9, batch_std="features")
     resumed.load_state_dict(copy.deepcopy(first.state_dict()))
     assert resumed.fit(frames, tasks, steps=4, batch_size=8)["loss_d"] == expected["loss_d"]
-    assert np.isfinite(expected["gp"]) and expected["loss_d"] != _build("wgangp").fit(frames, tasks, 8, 8)["loss_d"]
+    plain = _build("wgangp")
+    assert straight.critic.head.in_features == 2 * plain.critic.head.in_features  # the option reaches the critic
+    one, alone = _build("wgangp", batch_std="features"), _build("wgangp")
+    assert np.isfinite(expected["gp"]) and one.fit(frames, tasks, 1, 8)["loss_d"] != alone.fit(frames, tasks, 1, 8)["loss_d"]
     with pytest.raises(ValueError, match="unknown critic batch_std 'std'; known: none, mean, features"):
         _build("wgangp", batch_std="std")
 

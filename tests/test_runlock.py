@@ -41,7 +41,7 @@ def test_a_killed_holder_leaves_no_stale_lock(tmp_path):
 
 def test_the_cli_refuses_a_run_folder_in_use_with_one_line(tmp_path):
     run_dir = tmp_path / "out" / "smoke" / "finetune" / "seed=0"
-    holders = run_dir / ".hydra" / "holder"
+    holders = run_dir / ".hydra"  # where Hydra's record of the command used to go, overwritten by every command
     holders.mkdir(parents=True)
     (holders / "overrides.yaml").write_text("- seed=0\n")
     with holding(run_dir):
@@ -54,5 +54,5 @@ def test_the_cli_refuses_a_run_folder_in_use_with_one_line(tmp_path):
     # nothing of the run's own: Hydra records its config and log before the run starts
     assert {p.name for p in run_dir.iterdir()} <= {LOCK_NAME, ".hydra", "train.log"}
     assert (holders / "overrides.yaml").read_text() == "- seed=0\n"  # the holder's record is left as it was
-    own = [p for p in (run_dir / ".hydra").iterdir() if p.name != "holder"]
+    own = [p for p in holders.iterdir() if p.is_dir()]
     assert len(own) == 1 and (own[0] / "overrides.yaml").exists()  # the refused command wrote its own beside it

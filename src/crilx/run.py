@@ -231,11 +231,10 @@ def results_of(cfg: DictConfig, parts: RunParts, digest: str, status: str) -> di
 def _spent_totals(stages: list[dict[str, Any]], seconds: float) -> dict[str, Any]:
     """Totals over the stages of what every trainable part consumed, beside the per-stage records."""
     models: dict[str, dict[str, float]] = {}
-    for st in stages:
-        for name, used in st["models"].items():
-            tot = models.setdefault(name, {"updates": 0, "samples": 0, "seconds": 0.0})
-            for k, v in used.items():
-                tot[k] = tot.get(k, 0) + v
+    for name in dict.fromkeys(n for st in stages for n in st["models"]):  # first-seen order
+        used = [st["models"][name] for st in stages if name in st["models"]]
+        # a figure only some stages record (a run resumed across a version that added it) has no honest total
+        models[name] = {k: sum(u[k] for u in used) for k in used[0] if all(k in u for u in used)}
     frames: dict[str, list[int]] = {}
     for st in stages:
         for t, f in st["replay_frames_per_task"].items():

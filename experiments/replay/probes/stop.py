@@ -10,7 +10,8 @@ from crilx.replay.cril import imagine
 from crilx.sim.actions import STOP, NUM_ACTIONS
 
 src = Path(sys.argv[1]); n = int(sys.argv[2]) if len(sys.argv) > 2 else 40
-cfg = OmegaConf.load(src / ".hydra" / "config.yaml")
+# each command's Hydra record lies in .hydra/<time>/ (older runs: .hydra/ itself); the latest is the run's config
+cfg = OmegaConf.load((sorted((src / ".hydra").glob("*/config.yaml")) or [src / ".hydra" / "config.yaml"])[-1])
 cfg.replay.imagine_end = "argmax"
 tmp = Path(tempfile.mkdtemp()); shutil.copytree(src / "checkpoints", tmp / "checkpoints")
 # checkpoints carry the digest of the run's config (without imagine_end)

@@ -41,7 +41,10 @@ Three options for learning from a few frames in a few hundred steps (all off in 
 - `batch_std`: the critic sees how much the features of each task's frames in a batch spread
   (`ConditionalCritic`). With the task bias, a generator that has learned only the bias draws the task's mean
   scene for every z (variety about 0.35 of the real first frames at the quick budget); the spread is what tells
-  that collapse apart from real frames, and its gradient pushes the generator's samples apart.
+  that collapse apart from real frames, and its gradient pushes the generator's samples apart. With it on, a
+  frame's score depends on the other frames of its task in the batch, so the gradient penalty is no longer
+  strictly per sample (the reason the critic refuses batch norm); ProGAN trains WGAN-GP so, and the penalty's
+  interpolates form groups of their own (smaller ones with `gp_samples`).
 """
 
 from __future__ import annotations
