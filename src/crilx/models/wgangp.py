@@ -59,6 +59,7 @@ from torch import nn
 
 from crilx.frames import frames_with_tasks, render_in_batches, uint8_to_float
 from crilx.models.dcgan import (
+    NORMS,
     DCGANDecoder,
     DCGANEncoder,
     TaskBias,
@@ -92,7 +93,7 @@ class ConditionalGenerator(nn.Module):
 
 BATCH_STD = ("none", "mean", "features")
 CONDITIONINGS = ("projection", "planes")
-CRITIC_NORMS = ("layer", "none")
+CRITIC_NORMS = tuple(n for n in NORMS if n != "batch")  # the encoder's norms but batch norm (see the critic)
 
 
 def group_std(h: torch.Tensor, group: torch.Tensor) -> torch.Tensor:
