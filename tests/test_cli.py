@@ -61,3 +61,15 @@ def test_worker_pools_start_inside_the_joblib_launcher(tmp_path):
     assert r.returncode == 0, r.stderr[-3000:]
     outs = [json.loads(p.read_text()) for p in (tmp_path / "m").rglob("results.json")]
     assert len(outs) == 2 and all(o["status"] == "complete" and len(o["success"]) == 2 for o in outs)
+
+
+def test_the_done_line_names_final_success_per_task_beside_accuracy(tmp_path):
+    from crilx.cli.train import done_line
+
+    out = {"method": "cril", "seed": 3, "success": [[0.4, None], [0.1, 0.9]],
+           "accuracy": [[0.8, None], [0.7, 0.9]]}
+    line = done_line(out, tmp_path / "results.json")
+    assert line.startswith("cril seed=3 done: final success 0.50 (0.10 / 0.90), accuracy 0.800 -> ")
+    # a run that evaluated no success (or nothing) still ends with one readable line
+    assert "final success" not in done_line({**out, "success": []}, tmp_path)
+    assert "accuracy -" in done_line({**out, "success": [], "accuracy": []}, tmp_path)

@@ -100,10 +100,24 @@ def _app(cfg: DictConfig) -> None:
             raise
         print(f"crilx: error: {line}", file=sys.stderr)
         sys.exit(2)
-    acc = out["accuracy"][-1] if out["accuracy"] else []
-    vals = [a for a in acc if a is not None]
-    log.info("%s seed=%s done: final accuracy %.3f -> %s", out["method"], out["seed"],
-             sum(vals) / max(len(vals), 1), run_dir / "results.json")
+    log.info("%s", done_line(out, run_dir / "results.json"))
+
+
+def done_line(out: dict, path: Path) -> str:
+    """The run's last word: final success (the paper's basic indicator) per task beside the final accuracy."""
+    from crilx.metrics import final_average
+
+    def fmt(v: float | None) -> str:
+        return "-" if v is None else f"{v:.2f}"
+
+    parts = [f"{out['method']} seed={out['seed']} done:"]
+    if out.get("success"):
+        last = out["success"][-1]
+        per_task = " / ".join(fmt(v) for v in last)
+        parts.append(f"final success {fmt(final_average(out['success']))} ({per_task}),")
+    acc = final_average(out["accuracy"]) if out.get("accuracy") else None
+    parts.append(f"accuracy {'-' if acc is None else f'{acc:.3f}'} -> {path}")
+    return " ".join(parts)
 
 
 def main() -> None:
