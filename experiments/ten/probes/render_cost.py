@@ -12,24 +12,18 @@ from __future__ import annotations
 
 import json
 import os
-import platform
-import subprocess
 import time
 
 import numpy as np
 import torch
+from omegaconf import OmegaConf
 
+from crilx.config import CONF_DIR
 from crilx.io import atomic_write_text
+from crilx.machine import describe
 from crilx.sim.env import DiscreteEnv
 
-TASKS = ("reach-v3 button-press-v3 drawer-open-v3 door-open-v3 sweep-v3 push-v3 sweep-into-v3 coffee-button-v3 "
-         "faucet-open-v3 window-open-v3").split()
-
-
-def _cpu() -> str:
-    out = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
-    return next((ln.split(":", 1)[1].strip() for ln in out.splitlines() if ln.startswith("Model name")),
-                platform.processor())
+TASKS = list(OmegaConf.load(CONF_DIR / "task_sequence" / "metaworld10.yaml").tasks)  # the paper's order
 
 
 def _ms(fn, n: int) -> float:
@@ -132,7 +126,7 @@ def skybox(resets: int = 4, moves: int = 30) -> dict:
 
 
 def main() -> None:
-    out = {"cpu": _cpu(), "gl": os.environ.get("MUJOCO_GL"), **timing_and_geometry(), "skybox": skybox()}
+    out = {**describe(), "gl": os.environ.get("MUJOCO_GL"), **timing_and_geometry(), "skybox": skybox()}
     atomic_write_text("render_cost.json", json.dumps(out, indent=1) + "\n")
     print(json.dumps(out, indent=1))
 
