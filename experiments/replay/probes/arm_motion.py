@@ -1,0 +1,74 @@
+"""Does the next-frame predictor move the arm? Open-loop rollouts of held-out button-press episodes under their real
+moves, from their real first frames: how far the red arm's centroid has travelled from the first frame after h
+moves, predicted against real, and how many pixels are arm-red (blur spreads the arm out). Also the per-move shift
+of the real arm, which is what one prediction has to draw.
+
+    python experiments/replay/probes/arm_motion.py STEPS,... [TASK]
+
+The predictor is the quick preset's (width 32, rollout_steps 4, lr 2e-4, batch 32), trained on the task's 20
+training demonstrations; evaluated on its 5 held-out ones.
+"""
+import sys
+import time
+
+import numpy as np
+import torch
+
+from crilx.config import compose_config
+from crilx.data.store import DemoStore
+from crilx.frames import float_to_uint8, to_tensor
+from crilx.models.registry import PREDICTORS
+from crilx.sources import spec_for_task
+from crilx.trajectories import Trajectories
+
+torch.set_num_threads(1)
+steps = [int(s) for s in sys.argv[1].split(",")]
+task = sys.argv[2] if len(sys.argv) > 2 else "button-press-v3"
+HORIZONS = (1, 5, 10, 20, 40)
+YS, XS = np.mgrid[:64, :64]
+
+
+def arm(frames: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(T, 64, 64, 3) uint8 -> red-arm centroid (T, 2) in pixels and red pixel count (T,)."""
+    f = frames.astype(np.int16)
+    m = (f[..., 0] > 120) & (f[..., 1] < 70) & (f[..., 2] < 70)
+    n = m.sum((1, 2))
+    c = np.stack([(YS * m).sum((1, 2)), (XS * m).sum((1, 2))], 1) / np.maximum(n, 1)[:, None]
+    return c, n
+
+
+cfg = compose_config(["preset=quick"])
+d = DemoStore(cfg.data.root).load(spec_for_task(task, cfg))
+frames, actions, ends = np.asarray(d.frames), np.asarray(d.actions), np.asarray(d.episode_ends)
+starts = np.r_[0, ends[:-1]]
+eps = [(frames[a:b], actions[a:b]) for a, b in zip(starts, ends)]
+train, held = Trajectories.from_episodes(eps[:20], 0), eps[20:25]
+c_real = [arm(f)[0] for f, _ in eps[:20]]
+shift = np.concatenate([np.linalg.norm(np.diff(c, axis=0), axis=1) for c in c_real])
+print(f"{task}: real arm centroid shift per move, median {np.median(shift):.2f} px (mean {shift.mean():.2f})")
+
+p = PREDICTORS.build("encdec", num_tasks=1, device="cpu", seed=7, num_actions=7, base_channels=32, code_dim=64,
+                     embed_dim=64, residual=True, lr=2e-4, rollout_steps=4)
+done, t0 = 0, time.time()
+for s in steps:
+    p.fit(train, s - done, 32)
+    done = s
+    rows = {h: [] for h in HORIZONS}
+    for f, a in held:
+        T = min(len(f), max(HORIZONS) + 1)
+        x = to_tensor(f[:1], "cpu")
+        pred = [f[0]]
+        with torch.inference_mode():
+            for t in range(T - 1):
+                x = p.step(x, torch.as_tensor(a[t : t + 1]), torch.zeros(1, dtype=torch.long))
+                pred.append(float_to_uint8(x)[0].numpy())
+        cp, npx = arm(np.stack(pred))
+        cr, nr = arm(f[:T])
+        for h in HORIZONS:
+            if h < T:
+                rows[h].append((np.linalg.norm(cr[h] - cr[0]), np.linalg.norm(cp[h] - cp[0]), nr[h], npx[h]))
+    cells = []
+    for h in HORIZONS:
+        r = np.array(rows[h])
+        cells.append(f"@{h}: travel real {r[:, 0].mean():.1f} pred {r[:, 1].mean():.1f} px, red px real {r[:, 2].mean():.0f} pred {r[:, 3].mean():.0f}")
+    print(f"steps {s} ({time.time() - t0:.0f} s): " + "; ".join(cells), flush=True)
