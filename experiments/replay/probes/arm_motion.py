@@ -19,7 +19,6 @@ from crilx.data.store import DemoStore
 from crilx.frames import float_to_uint8, to_tensor
 from crilx.models.registry import PREDICTORS
 from crilx.sources import spec_for_task
-from crilx.trajectories import Trajectories
 
 torch.set_num_threads(1)
 steps = [int(s) for s in sys.argv[1].split(",")]
@@ -38,13 +37,10 @@ def arm(frames: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 cfg = compose_config(["preset=quick"])
-d = DemoStore(cfg.data.root).load(spec_for_task(task, cfg))
-frames, actions, ends = np.asarray(d.frames), np.asarray(d.actions), np.asarray(d.episode_ends)
-starts = np.r_[0, ends[:-1]]
-eps = [(frames[a:b], actions[a:b]) for a, b in zip(starts, ends)]
-train, held = Trajectories.from_episodes(eps[:20], 0), eps[20:25]
-c_real = [arm(f)[0] for f, _ in eps[:20]]
-shift = np.concatenate([np.linalg.norm(np.diff(c, axis=0), axis=1) for c in c_real])
+demos = DemoStore(cfg.data.root).load(spec_for_task(task, cfg))
+train = demos.select(np.arange(20))
+held = [demos.episode(i) for i in range(20, 25)]
+shift = np.concatenate([np.linalg.norm(np.diff(arm(train.episode(i)[0])[0], axis=0), axis=1) for i in range(20)])
 print(f"{task}: real arm centroid shift per move, median {np.median(shift):.2f} px (mean {shift.mean():.2f})")
 
 p = PREDICTORS.build("encdec", num_tasks=1, device="cpu", seed=7, num_actions=7, base_channels=32, code_dim=64,
