@@ -101,6 +101,21 @@ def test_settings_off_train_exactly_as_before():
     assert all(torch.equal(a, b) for a, b in zip(plain.policy.parameters(), off.policy.parameters()))
 
 
+def test_weight_average_ends_the_fit_on_the_moving_average_of_the_same_path():
+    """The average does not change the updates; the fit ends with the policy set to their moving average."""
+    torch.manual_seed(0)
+    raw = PolicyTrainer(CNNPolicy(), 1e-3, AugmentConfig(), CPU, seed=0)
+    path = [[p.detach().clone() for p in raw.policy.parameters()]]
+    raw.fit(_fake(100), 4, 8, on_step=lambda *_: path.append([p.detach().clone() for p in raw.policy.parameters()]))
+    average = path[0]
+    for weights in path[1:]:
+        average = [a + 0.25 * (w - a) for a, w in zip(average, weights)]
+    averaged, _ = _trained(weight_average=0.75)
+    got = list(averaged.policy.parameters())
+    assert all(torch.allclose(g, a, atol=1e-6) for g, a in zip(got, average))
+    assert not all(torch.allclose(g, w, atol=1e-6) for g, w in zip(got, path[-1]))  # not the last weights
+
+
 def test_native_bf16_is_a_bool():
     assert isinstance(native_bf16(), bool)
 

@@ -59,6 +59,7 @@ class TrainSchema:
     curve_every: int = 100
     channels_last: bool = False
     bf16: bool = False
+    weight_average: float = 0.0
 
 
 @dataclass

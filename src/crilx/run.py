@@ -166,7 +166,8 @@ def build_parts(cfg: DictConfig, run_dir: Path, digest: str) -> RunParts:
     policy_name, policy_kwargs, augment_cfg = policy_spec(cfg)
     policy = POLICIES.build(policy_name, **policy_kwargs)
     trainer = PolicyTrainer(policy, cfg.train.lr, augment_cfg, device, seed=cfg.seed,
-                            channels_last=cfg.train.channels_last, bf16=cfg.train.bf16)
+                            channels_last=cfg.train.channels_last, bf16=cfg.train.bf16,
+                            weight_average=cfg.train.weight_average)
     strategy = build_replay(cfg, len(tasks), device, seed=cfg.seed + 1)
 
     ckpt_dir = run_dir / "checkpoints"

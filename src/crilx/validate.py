@@ -66,6 +66,9 @@ def check_settings(cfg: DictConfig) -> None:
     noise = cfg.data.get("dart_noise", 0.0)
     if noise is None or not 0.0 <= noise < 1.0:
         raise ConfigError(f"data.dart_noise={noise} is invalid; allowed: a probability in [0, 1) (0: clean demonstrations)")
+    average = cfg.train.get("weight_average", 0.0)
+    if average is None or not 0.0 <= average < 1.0:
+        raise ConfigError(f"train.weight_average={average} is invalid; allowed: a decay in [0, 1) (0: off)")
     if not cfg.budget.scale > 0:
         raise ConfigError(f"budget.scale={cfg.budget.scale} is invalid; allowed: a number > 0 (1: the preset's budgets)")
     from crilx.replay.cril import IMAGINATION_ENDS

@@ -43,6 +43,7 @@ train:
   curve_every: 100      # held-out accuracy on all learned tasks every K steps (forgetting curve)
   channels_last: false  # NHWC policy and batches (faster convolutions on CPU and GPU)
   bf16: false           # policy forward under bf16 autocast; only where bf16 is native (AMX, AVX-512 BF16, a GPU)
+  weight_average: 0.0   # d > 0: each stage ends with the policy set to the moving average of its weights (decay d)
 
 # Generative-replay budgets; the preset sets them, components read them. One rule for every generator, frame or
 # video: a step is one critic (or, for a VAE, one optimiser) update on `generator_batch` real frames, at base width

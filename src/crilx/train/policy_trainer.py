@@ -68,19 +68,27 @@ class PolicyTrainer(Checkpointed):
 
     `channels_last` keeps the policy and each batch in NHWC (what oneDNN and cuDNN convs prefer);
     `bf16` runs forward and loss under bf16 autocast (backward outside it, weights and Adam in fp32).
-    Both off is the trainer as it always was, bit for bit.
+    `weight_average` d > 0 keeps an exponential moving average of the weights through each fit (each update
+    moves it 1 - d of the way to the new weights) and ends the fit with the policy set to it: at a small
+    budget the last weights sit at a random point of a noisy path, and a closed-loop policy pays for every
+    wrong switch of axis on it (experiments/ceiling). The next fit starts from the averaged weights.
+    All three off is the trainer as it always was, bit for bit.
     """
 
     def __init__(
         self, policy: torch.nn.Module, lr: float, augment_cfg: AugmentConfig, device: torch.device, seed: int,
-        channels_last: bool = False, bf16: bool = False,
+        channels_last: bool = False, bf16: bool = False, weight_average: float = 0.0,
     ) -> None:
+        if not 0.0 <= weight_average < 1.0:
+            raise ValueError(f"weight_average must lie in [0, 1), got {weight_average}")
         self.policy = policy.to(device)
         if channels_last:
             self.policy.to(memory_format=torch.channels_last)  # in place: the optimiser below sees the same tensors
         self.device = device
         self.channels_last = channels_last
         self.bf16 = bf16
+        self.weight_average = weight_average
+        self._average: list[torch.Tensor] = []
         self.optimizer = torch.optim.Adam(policy.parameters(), lr=lr)
         self.augment_cfg = augment_cfg
         self.generator = torch.Generator(device=device).manual_seed(seed)
@@ -114,7 +122,12 @@ class PolicyTrainer(Checkpointed):
                 on_step(step, losses[-1])
 
         step = partial(self._train_step, frames, actions, sampler, batch_size)
-        summary = self.loop.run(step, steps, batch_size, progress=progress, on_step=done, desc=desc)
+        finish = None
+        if self.weight_average:
+            self._average = [p.detach().clone() for p in self.policy.parameters()]
+            finish = self._use_average
+        summary = self.loop.run(step, steps, batch_size, progress=progress, on_step=done, desc=desc, finish=finish)
+        self._average = []
         return {"final_loss": float(np.mean(losses[-20:])) if losses else None, **summary}
 
     def _train_step(
@@ -126,7 +139,16 @@ class PolicyTrainer(Checkpointed):
         loss = self._loss(x, actions[idx])
         if not self.loop.update(loss, self.optimizer):
             return None
+        if self._average:
+            with torch.no_grad():
+                torch._foreach_lerp_(self._average, [p.detach() for p in self.policy.parameters()],
+                                     1.0 - self.weight_average)
         return {"loss": loss.detach()}
+
+    @torch.no_grad()
+    def _use_average(self) -> None:
+        for p, a in zip(self.policy.parameters(), self._average):
+            p.copy_(a)
 
     def _loss(self, x: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
         """Cross-entropy of the policy on x in the trainer's memory format and precision (the bench times this too)."""
