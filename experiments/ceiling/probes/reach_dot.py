@@ -44,6 +44,19 @@ class BesideTheRay(ReachExpert):
                 Waypoint(lambda e: over, order="x"), full[-1]]
 
 
+@dataclass
+class YThenX(ReachExpert):
+    """Version 3 with its level legs swapped: y level with the ray point first (beside the goal, so the gripper
+    does not pass over the dot), then x onto it, then down it. The same moves, in another order."""
+
+    version: str = "y-then-x"
+
+    def plan(self, env: DiscreteEnv) -> list[Waypoint]:
+        full = super().plan(env)
+        over = ray_point(_camera(env), _goal(env), CROSSING)
+        return [full[0], Waypoint(lambda e: over, order="yx"), full[-1]]
+
+
 def probe(expert: ReachExpert, resets: int) -> dict[str, float]:
     env = DiscreteEnv("reach-v3")
     mujoco = env._mujoco
@@ -80,7 +93,8 @@ if __name__ == "__main__":
     print("| --- | ---: | ---: | ---: |")
     for name, expert in ((f"registered (version {make_expert('reach-v3').version}): x, y onto the ray",
                           make_expert("reach-v3")),
-                         ("side step: x to 6 cm beside, y, x", BesideTheRay())):
+                         ("side step: x to 6 cm beside, y, x", BesideTheRay()),
+                         ("y, then x onto the ray", YThenX())):
         r = probe(expert, resets)
         print(f"| {name} | {r['level_moves']:.1f} | {r['blind_moves']:.1f} | {r['last_seen_cm']:.1f}, "
               f"{r['last_seen_max_cm']:.1f} |", flush=True)
