@@ -22,20 +22,13 @@ import time
 import numpy as np
 import torch
 import torch.nn.functional as F
+from quick_probe import closed_loop, quick_split
 
-from crilx.config import compose_config
-from crilx.data.split import split_episodes
-from crilx.data.store import DemoStore
-from crilx.eval.success import closed_loop_action, eval_seeds
+from crilx.eval.success import closed_loop_action
 from crilx.frames import uint8_to_float
 from crilx.models.policy import CNNPolicy
-from crilx.sim.env import DiscreteEnv
-from crilx.sim.rollout import rollout
-from crilx.sources import spec_for_task
 from crilx.train.augment import AugmentConfig, augment
 from crilx.trajectories import Trajectories
-
-CAPS = {"reach-v3": 80}
 
 
 class ContextCNN(CNNPolicy):
@@ -56,10 +49,7 @@ def main() -> None:
     seed = int(sys.argv[4]) if len(sys.argv) > 4 else 0
     context = {"frame": False, "context": True}[variant]
     torch.set_num_threads(1)
-    cfg = compose_config(["preset=quick"])
-    demos = DemoStore(cfg.data.root).load(spec_for_task(task, cfg))
-    train_ids, held_ids = split_episodes(demos.num_episodes, int(cfg.data.heldout_episodes), int(cfg.data.split_seed))
-    train, held = demos.select(train_ids), demos.select(held_ids)
+    train, held, _, _ = quick_split(task)
     x_train, y_train = inputs(train, context), torch.from_numpy(train.actions)
     x_held, y_held = inputs(held, context), torch.from_numpy(held.actions)
     torch.manual_seed(seed)
@@ -88,11 +78,10 @@ def main() -> None:
             first.append(x)
         return closed_loop_action(policy(torch.cat([x, first[0]], 1) if context else x)[0], 0.9)
 
-    env, ends = DiscreteEnv(task), []
-    for s in eval_seeds(1000, task, 30):
+    ends = []
+    for end, _ in closed_loop(task, act):
+        ends.append(end)
         first.clear()
-        ends.append(rollout(env, act, s, CAPS.get(task, 100)).end)
-    env.close()
     print(json.dumps({"task": task, "variant": variant, "epochs": epochs, "seed": seed, "steps": steps,
                       "train_s": round(train_s, 1), "accuracy": round(acc, 3),
                       "success": ends.count("success") / len(ends),

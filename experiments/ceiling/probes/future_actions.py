@@ -26,21 +26,15 @@ import time
 import numpy as np
 import torch
 import torch.nn.functional as F
+from quick_probe import closed_loop, quick_split
 
-from crilx.config import compose_config
-from crilx.data.split import split_episodes
-from crilx.data.store import DemoStore
-from crilx.eval.success import closed_loop_action, eval_seeds
+from crilx.eval.success import closed_loop_action
 from crilx.frames import uint8_to_float
 from crilx.models.policy import CNNPolicy
 from crilx.sim.actions import NUM_ACTIONS
-from crilx.sim.env import DiscreteEnv
-from crilx.sim.rollout import rollout
-from crilx.sources import spec_for_task
 from crilx.train.augment import AugmentConfig, augment
 from crilx.trajectories import Trajectories
 
-CAPS = {"reach-v3": 80}
 IGNORE = -100
 
 
@@ -59,10 +53,7 @@ def main() -> None:
     weight = float(sys.argv[4]) if len(sys.argv) > 4 else 1.0
     epochs = float(sys.argv[5]) if len(sys.argv) > 5 else 30.0
     torch.set_num_threads(1)
-    cfg = compose_config(["preset=quick"])
-    demos = DemoStore(cfg.data.root).load(spec_for_task(task, cfg))
-    train_ids, held_ids = split_episodes(demos.num_episodes, int(cfg.data.heldout_episodes), int(cfg.data.split_seed))
-    train, held = demos.select(train_ids), demos.select(held_ids)
+    train, held, _, _ = quick_split(task)
     x_train, y_train = torch.from_numpy(np.ascontiguousarray(train.frames)), future_targets(train, k)
     x_held, y_held = torch.from_numpy(np.ascontiguousarray(held.frames)), torch.from_numpy(held.actions)
     torch.manual_seed(seed)
@@ -96,10 +87,7 @@ def main() -> None:
     def act(env, frame):
         return closed_loop_action(now(uint8_to_float(torch.from_numpy(np.ascontiguousarray(frame))[None]))[0], 0.9)
 
-    env, ends = DiscreteEnv(task), []
-    for s in eval_seeds(1000, task, 30):
-        ends.append(rollout(env, act, s, CAPS.get(task, 100)).end)
-    env.close()
+    ends = [end for end, _ in closed_loop(task, act)]
     print(json.dumps({"task": task, "k": k, "weight": weight, "epochs": epochs, "seed": seed, "steps": steps,
                       "train_s": round(train_s, 1), "accuracy": round(acc, 3),
                       "success": round(ends.count("success") / len(ends), 3),

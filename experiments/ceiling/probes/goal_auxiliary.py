@@ -32,21 +32,16 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 from first_frame_context import ContextCNN, inputs
+from quick_probe import closed_loop, quick_split
 
-from crilx.config import compose_config
-from crilx.data.split import split_episodes
-from crilx.data.store import DemoStore
-from crilx.eval.success import closed_loop_action, eval_seeds
+from crilx.eval.success import closed_loop_action
 from crilx.frames import uint8_to_float
 from crilx.models.policy import CNNPolicy
 from crilx.sim.actions import NUM_ACTIONS
 from crilx.sim.env import DiscreteEnv
-from crilx.sim.rollout import rollout
-from crilx.sources import spec_for_task
 from crilx.train.augment import AugmentConfig, augment
 from crilx.trajectories import Trajectories
 
-CAPS = {"reach-v3": 80}
 TARGETS = 6  # goal xyz, goal - tcp xyz
 
 
@@ -89,14 +84,9 @@ def main() -> None:
     if variant not in ("frame", "context", "bottleneck", "oracle"):
         raise SystemExit(f"input {variant!r} is invalid; allowed: frame, context, bottleneck, oracle")
     torch.set_num_threads(1)
-    cfg = compose_config(["preset=quick"])
-    spec = spec_for_task(task, cfg)
-    store = DemoStore(cfg.data.root)
-    demos, seeds = store.load(spec), store.seeds(spec)
-    train_ids, held_ids = split_episodes(demos.num_episodes, int(cfg.data.heldout_episodes), int(cfg.data.split_seed))
-    train, held = demos.select(train_ids), demos.select(held_ids)
-    z_train = torch.from_numpy(goal_targets(task, train, seeds[train_ids]))
-    z_held = torch.from_numpy(goal_targets(task, held, seeds[held_ids]))
+    train, held, train_seeds, held_seeds = quick_split(task)
+    z_train = torch.from_numpy(goal_targets(task, train, train_seeds))
+    z_held = torch.from_numpy(goal_targets(task, held, held_seeds))
     mean, std = z_train.mean(0), z_train.std(0)  # standardised so that no coordinate's offset dominates the loss
     z_train, z_held = (z_train - mean) / std, (z_held - mean) / std
     x_train, y_train = inputs(train, context), torch.from_numpy(train.actions)
@@ -160,12 +150,9 @@ def main() -> None:
         steps_seen.append((pred[:2] * 10.0, true[:2] * 10.0, int(a)))
         return a
 
-    env, ends, closed = DiscreteEnv(task), [], {"success": [], "miss": []}
-    for s in eval_seeds(1000, task, 30):
-        seen.clear()
-        first.clear()
-        steps_seen.clear()
-        ends.append(rollout(env, act, s, CAPS.get(task, 100)).end)
+    ends, closed = [], {"success": [], "miss": []}
+    for end, env in closed_loop(task, act):
+        ends.append(end)
         moves = [m for _, _, m in steps_seen]
         level = [i for i, m in enumerate(moves) if m in (1, 2, 3, 4)]
         down = [i for i, m in enumerate(moves) if m == 6 and level and i > level[0]]
@@ -176,7 +163,9 @@ def main() -> None:
         final = (np.asarray(env.unwrapped._target_pos) - env.tcp)[:2] * 100.0
         if ends[-1] != "success":
             closed.setdefault("miss_final_offset_cm", []).append(np.abs(final))
-    env.close()
+        seen.clear()
+        first.clear()
+        steps_seen.clear()
     print(json.dumps({"task": task, "weight": weight, "input": variant, "epochs": epochs, "seed": seed, "steps": steps,
                       "train_s": round(train_s, 1), "accuracy": round(acc, 3),
                       "heldout_error_cm": {k: round(v, 2) for k, v in zip(

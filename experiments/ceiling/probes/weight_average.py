@@ -21,19 +21,12 @@ import sys
 import numpy as np
 import torch
 import torch.nn.functional as F
+from quick_probe import closed_loop, quick_split
 
-from crilx.config import compose_config
-from crilx.data.split import split_episodes
-from crilx.data.store import DemoStore
-from crilx.eval.success import closed_loop_action, eval_seeds
+from crilx.eval.success import closed_loop_action
 from crilx.frames import uint8_to_float
 from crilx.models.policy import CNNPolicy
-from crilx.sim.env import DiscreteEnv
-from crilx.sim.rollout import rollout
-from crilx.sources import spec_for_task
 from crilx.train.augment import AugmentConfig, augment
-
-CAPS = {"reach-v3": 80}
 
 
 def evaluate(policy: torch.nn.Module, task: str, x_held: torch.Tensor, y_held: torch.Tensor) -> dict:
@@ -45,10 +38,7 @@ def evaluate(policy: torch.nn.Module, task: str, x_held: torch.Tensor, y_held: t
     def act(env, frame):
         return closed_loop_action(policy(uint8_to_float(torch.from_numpy(np.ascontiguousarray(frame))[None]))[0], 0.9)
 
-    env, ends = DiscreteEnv(task), []
-    for s in eval_seeds(1000, task, 30):
-        ends.append(rollout(env, act, s, CAPS.get(task, 100)).end)
-    env.close()
+    ends = [end for end, _ in closed_loop(task, act)]
     return {"accuracy": round(acc, 3), "success": round(ends.count("success") / len(ends), 3),
             "ends": {e: ends.count(e) for e in ("success", "stop", "cap")}}
 
@@ -58,10 +48,7 @@ def main() -> None:
     at = sorted(int(s) for s in sys.argv[3].split(","))
     decay = float(sys.argv[4]) if len(sys.argv) > 4 else 0.99
     torch.set_num_threads(1)
-    cfg = compose_config(["preset=quick"])
-    demos = DemoStore(cfg.data.root).load(spec_for_task(task, cfg))
-    train_ids, held_ids = split_episodes(demos.num_episodes, int(cfg.data.heldout_episodes), int(cfg.data.split_seed))
-    train, held = demos.select(train_ids), demos.select(held_ids)
+    train, held, _, _ = quick_split(task)
     x_train, y_train = torch.from_numpy(np.ascontiguousarray(train.frames)), torch.from_numpy(train.actions)
     x_held, y_held = torch.from_numpy(np.ascontiguousarray(held.frames)), torch.from_numpy(held.actions)
     torch.manual_seed(seed)
