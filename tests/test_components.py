@@ -29,7 +29,7 @@ CPU = torch.device("cpu")
 GROUPS = ("policy", "replay", "generator", "predictor", "task_sequence", "logger", "method")
 # what the paper's methods are made of: replay strategy -> (generator options, predictor options); None: no such part
 FITS = {
-    "cril": ({"wgangp", "vae"}, {"encdec"}),
+    "cril": ({"wgangp", "vae"}, {"encdec", "unet"}),
     "dgr": ({"wgangp", "vae"}, {None}),
     "tdgr": ({"mocogan"}, {None}),
     "finetune": ({None}, {None}),
@@ -229,7 +229,7 @@ def test_every_accepted_pairing_runs_a_smoke_sequence(replay, gen, pred, tmp_pat
                                                 "allowed: generator=mocogan"]),
         (["+method=cril", "generator=mocogan"], ["replay 'cril'", "generator=mocogan", "frame generator",
                                                  "allowed: generator=vae, generator=wgangp"]),
-        (["+method=cril_vae", "~predictor"], ["replay 'cril'", "next-frame predictor", "allowed: predictor=encdec"]),
+        (["+method=cril_vae", "~predictor"], ["replay 'cril'", "next-frame predictor", "allowed: predictor=encdec, predictor=unet"]),
         (["+method=finetune", "generator=vae"], ["replay 'finetune'", "generator=vae"]),
         (["+method=dgr", "predictor=encdec"], ["replay 'dgr'", "predictor=encdec"]),
     ],

@@ -15,8 +15,11 @@ CPU = torch.device("cpu")
 STEP = 32  # pixels the square moves per action: a 2x2 grid of places
 
 
-def _build(seed: int = 0, **extra):
-    return PREDICTORS.build("encdec", num_tasks=2, num_actions=7, device=CPU, seed=seed, base_channels=8, **extra)
+NAMES = ("encdec", "unet")  # the paper's predictor and its U-Net form
+
+
+def _build(seed: int = 0, name: str = "encdec", **extra):
+    return PREDICTORS.build(name, num_tasks=2, num_actions=7, device=CPU, seed=seed, base_channels=8, **extra)
 
 
 def _square(x: int, y: int) -> np.ndarray:
@@ -44,11 +47,12 @@ def _moving_square(episodes: int, length: int, seed: int) -> Trajectories:
 
 
 def test_registered():
-    assert "encdec" in PREDICTORS.names()
+    assert set(NAMES) <= set(PREDICTORS.names())
 
 
-def test_fit_step_and_open_loop_shapes():
-    pred = _build()
+@pytest.mark.parametrize("name", NAMES)
+def test_fit_step_and_open_loop_shapes(name):
+    pred = _build(name=name)
     trajs = _moving_square(4, 8, seed=0)
     summary = pred.fit(trajs, steps=3, batch_size=8)
     assert np.isfinite(summary["mse"]) and summary["samples_per_s"] > 0
@@ -63,29 +67,32 @@ def test_fit_step_and_open_loop_shapes():
     assert pred.memory_bytes() > 0
 
 
-def test_untrained_predictor_copies_its_input():
+@pytest.mark.parametrize("name", NAMES)
+def test_untrained_predictor_copies_its_input(name):
     """The residual form starts as the identity: its open-loop error is the copy baseline's."""
-    err = _build().open_loop_error(_moving_square(3, 6, seed=1), horizons=(1, 3))
+    err = _build(name=name).open_loop_error(_moving_square(3, 6, seed=1), horizons=(1, 3))
     assert err["mse@1"] == pytest.approx(err["copy_mse@1"], rel=0.05)
     assert err["mse@3"] == pytest.approx(err["copy_mse@3"], rel=0.05)
 
 
-def test_learns_the_moving_square():
+@pytest.mark.parametrize("name", NAMES)
+def test_learns_the_moving_square(name):
     train, held_out = _moving_square(24, 12, seed=2), _moving_square(6, 12, seed=3)
-    pred = _build(lr=2e-3)
+    pred = _build(name=name, lr=2e-3)
     pred.fit(train, steps=120, batch_size=16)
     err = pred.open_loop_error(held_out, horizons=(1,))
     assert err["mse@1"] < 0.65 * err["copy_mse@1"], err
 
 
-def test_state_dict_resumes_exactly():
+@pytest.mark.parametrize("name", NAMES)
+def test_state_dict_resumes_exactly(name):
     data = _moving_square(4, 8, seed=0)
-    straight = _build()
+    straight = _build(name=name)
     straight.fit(data, steps=4, batch_size=8)
     expected = straight.fit(data, steps=4, batch_size=8)
-    first = _build()
+    first = _build(name=name)
     first.fit(data, steps=4, batch_size=8)
-    resumed = _build(seed=9)
+    resumed = _build(seed=9, name=name)
     resumed.load_state_dict(copy.deepcopy(first.state_dict()))
     got = resumed.fit(data, steps=4, batch_size=8)
     assert got["mse"] == expected["mse"]
@@ -142,3 +149,24 @@ def test_rollout_steps_trains_on_chained_runs_only():
         pred.fit(short, steps=1, batch_size=8)
     with pytest.raises(ValueError, match="at least 1"):
         _build(rollout_steps=0)
+
+
+def test_unet_decoder_reads_the_encoder_levels():
+    """The skips carry the frame: the U-Net's output depends on the encoder's 32x32 level, the paper's does not
+    have one to depend on, and a decoder built with skips refuses to run without them."""
+    torch.manual_seed(0)
+    unet, paper = _build(name="unet").net, _build().net
+    assert unet.skips and not paper.skips
+    with torch.no_grad():  # it starts as the identity (a zero last layer); give that layer weights
+        torch.nn.init.normal_(unet.decoder.net[-1].weight, 0.0, 0.02)
+    frames = torch.rand(2, 3, 64, 64) * 2 - 1
+    levels = unet.encoder[0].levels(frames)
+    assert [lv.shape[-1] for lv in levels] == [32, 16, 8, 4]
+    assert torch.equal(levels[-1], unet.encoder[0](frames))
+    code = torch.randn(2, unet.decoder.in_dim)
+    skips = levels[::-1]
+    changed = [*skips[:-1], torch.zeros_like(skips[-1])]
+    assert not torch.allclose(unet.decoder(code, skips), unet.decoder(code, changed))
+    with pytest.raises(ValueError, match="skip connections"):
+        unet.decoder(code)
+    assert sum(p.numel() for p in unet.parameters()) > sum(p.numel() for p in paper.parameters())

@@ -252,7 +252,7 @@ GROUP_SCHEMAS: dict[str, dict[str, type]] = {
     "replay": {"finetune": ReplaySchema, "rehearsal": ReplaySchema, "joint": ReplaySchema, "tdgr": ReplaySchema,
                "dgr": DGRReplaySchema, "cril": CRILReplaySchema},
     "generator": {"wgangp": WGANGPSchema, "vae": VAESchema, "mocogan": MoCoGANSchema},
-    "predictor": {"encdec": EncDecSchema},
+    "predictor": {"encdec": EncDecSchema, "unet": EncDecSchema},
     "task_sequence": {"metaworld10": TaskSequenceSchema, "synthetic": TaskSequenceSchema,
                       "imported": TaskSequenceSchema},
     "logger": {"none": LoggerSchema, "wandb": WandbLoggerSchema},

@@ -38,28 +38,48 @@ class DCGANDecoder(nn.Module):
     halving channels while doubling resolution up to `out_channels` at 64x64.
 
     forward: (B, in_dim) -> (B, out_channels, 64, 64); tanh in [-1, 1] unless `out_activation` is False.
+
+    `skip_channels` (4x4, 8x8, 16x16, 32x32; a U-Net's encoder levels, `DCGANEncoder.levels` reversed) makes each
+    upsampling convolution also read the features passed to `forward` at its input's resolution.
     """
 
     def __init__(
-        self, in_dim: int, base: int = 64, out_channels: int = 3, norm: str = "batch", out_activation: bool = True
+        self, in_dim: int, base: int = 64, out_channels: int = 3, norm: str = "batch", out_activation: bool = True,
+        skip_channels: list[int] | None = None,
     ) -> None:
         super().__init__()
         chans = [base * 8, base * 4, base * 2, base]
+        extra = list(skip_channels) if skip_channels is not None else [0] * len(chans)
+        if len(extra) != len(chans):
+            raise ValueError(f"skip_channels needs {len(chans)} levels (4x4 to 32x32), got {len(extra)}")
         layers: list[nn.Module] = [
             nn.ConvTranspose2d(in_dim, chans[0], 4, 1, 0, bias=norm == "none"),
             _norm(norm, chans[0]),
             nn.ReLU(True),
         ]
-        for cin, cout in zip(chans[:-1], chans[1:], strict=False):
-            layers += [nn.ConvTranspose2d(cin, cout, 4, 2, 1, bias=norm == "none"), _norm(norm, cout), nn.ReLU(True)]
-        layers.append(nn.ConvTranspose2d(chans[-1], out_channels, 4, 2, 1))
+        for cin, cout, add in zip(chans[:-1], chans[1:], extra[:-1], strict=False):
+            layers += [
+                nn.ConvTranspose2d(cin + add, cout, 4, 2, 1, bias=norm == "none"), _norm(norm, cout), nn.ReLU(True)
+            ]
+        layers.append(nn.ConvTranspose2d(chans[-1] + extra[-1], out_channels, 4, 2, 1))
         if out_activation:
             layers.append(nn.Tanh())
         self.net = nn.Sequential(*layers)
         self.in_dim = in_dim
+        self.has_skips = skip_channels is not None
 
-    def forward(self, code: torch.Tensor) -> torch.Tensor:
-        return self.net(code.view(code.shape[0], self.in_dim, 1, 1))
+    def forward(self, code: torch.Tensor, skips: list[torch.Tensor] | None = None) -> torch.Tensor:
+        x = code.view(code.shape[0], self.in_dim, 1, 1)
+        if skips is None:
+            if self.has_skips:
+                raise ValueError("this decoder was built with skip connections; pass the encoder's levels")
+            return self.net(x)
+        upsampling = [i for i, m in enumerate(self.net) if isinstance(m, nn.ConvTranspose2d)][1:]
+        for i, layer in enumerate(self.net):
+            if i in upsampling:
+                x = torch.cat([x, skips[upsampling.index(i)]], 1)
+            x = layer(x)
+        return x
 
 
 class DCGANEncoder(nn.Module):
@@ -78,9 +98,19 @@ class DCGANEncoder(nn.Module):
         self.net = nn.Sequential(*layers)
         self.out_channels = chans[-1]
         self.feature_dim = chans[-1] * 4 * 4
+        self.level_channels = chans
 
     def forward(self, images: torch.Tensor) -> torch.Tensor:
         return self.net(images)
+
+    def levels(self, images: torch.Tensor) -> list[torch.Tensor]:
+        """The features after each stride-2 level, 32x32 to 4x4 (the last is `forward`'s output): a U-Net's skips."""
+        out, x = [], images
+        for layer in self.net:
+            x = layer(x)
+            if isinstance(layer, nn.LeakyReLU):
+                out.append(x)
+        return out
 
 
 class TaskBias(nn.Module):

@@ -21,6 +21,12 @@ A third, off by default (`rollout_steps` K): training on runs of K chained trans
 each prediction fed back as the next input and the loss averaged over the K predicted frames, so that the
 loss sees the error that compounds in a rollout, not only the one-step error.
 
+Registered beside it, `unet`: the same encoder and decoder with skip connections (U-Net), each decoder level
+also reading the encoder's features at its resolution. Through the 64-d code alone the decoder must redraw the
+arm's outline from a summary of the whole frame, and at a move's shift of a third of a pixel the arm smears
+and fades within 20 predicted steps (`experiments/replay/README.md`, section 8); with the skips the outline is
+at hand at every scale and the code has only to say where it moves.
+
 Weights start from PyTorch's default initialisation, not DCGAN's N(0, 0.02): that
 one is tuned for adversarial training, and a regression from so small weights
 learns several times slower here.
@@ -69,30 +75,38 @@ class EncoderDecoder(nn.Module):
         embed_dim: int = 64,
         norm: str = "batch",
         residual: bool = True,
+        skips: bool = False,
     ) -> None:
         super().__init__()
-        self.num_tasks, self.num_actions, self.residual = num_tasks, num_actions, residual
+        self.num_tasks, self.num_actions, self.residual, self.skips = num_tasks, num_actions, residual, skips
         conv = DCGANEncoder(3, base, norm=norm)
         self.encoder = nn.Sequential(conv, nn.Conv2d(conv.out_channels, code_dim, 4, 1, 0), nn.Flatten())
         self.embed = nn.Sequential(
             nn.Linear(num_tasks + num_actions, embed_dim), nn.ReLU(True), nn.Linear(embed_dim, embed_dim)
         )
-        self.decoder = DCGANDecoder(code_dim + embed_dim, base, norm=norm, out_activation=not residual)
-        if residual:  # start as the identity: a near-zero change
+        self.decoder = DCGANDecoder(code_dim + embed_dim, base, norm=norm, out_activation=not residual,
+                                    skip_channels=conv.level_channels[::-1] if skips else None)
+        if residual:  # start as the identity: a near-zero change (none with skips, whose inputs are larger)
             last = self.decoder.net[-1]
             with torch.no_grad():
-                last.weight.mul_(0.01)
+                last.weight.mul_(0.0 if skips else 0.01)
                 last.bias.zero_()
 
     def forward(self, frames: torch.Tensor, actions: torch.Tensor, tasks: torch.Tensor) -> torch.Tensor:
         cond = torch.cat([one_hot(tasks, self.num_tasks), one_hot(actions, self.num_actions)], 1)
-        out = self.decoder(torch.cat([self.encoder(frames), self.embed(cond)], 1))
+        conv, to_code = self.encoder[0], self.encoder[1:]
+        levels = conv.levels(frames)  # 32x32 ... 4x4
+        code = torch.cat([to_code(levels[-1]), self.embed(cond)], 1)
+        out = self.decoder(code, levels[::-1] if self.skips else None)
         return (frames + out).clamp(-1.0, 1.0) if self.residual else out
 
 
 @PREDICTORS.register("encdec")
 class EncDecPredictor(Checkpointed):
     """The next-frame-predictor role (see `crilx.models.registry.NextFramePredictor`)."""
+
+    name = "encdec"
+    skips = False  # U-Net skip connections (module docstring): the `unet` option
 
     def __init__(
         self, num_tasks: int, device: torch.device | str, seed: int,  # what the registry passes every component
@@ -112,11 +126,11 @@ class EncDecPredictor(Checkpointed):
             raise ValueError(f"predictor rollout_steps must be at least 1, got {rollout_steps}")
         self.rollout_steps = int(rollout_steps)
         self.net = seeded(
-            seed, lambda: EncoderDecoder(num_tasks, num_actions, base_channels, code_dim, embed_dim, norm, residual)
+            seed, lambda: EncoderDecoder(num_tasks, num_actions, base_channels, code_dim, embed_dim, norm, residual, self.skips)
         ).to(self.device)
         self.opt = torch.optim.Adam(self.net.parameters(), lr=lr, betas=(float(betas[0]), float(betas[1])))
         self.rng = make_generator(self.device, seed)
-        self.guard = DivergenceGuard("encdec", [self.net], [self.opt], snapshot_every=snapshot_every)
+        self.guard = DivergenceGuard(self.name, [self.net], [self.opt], snapshot_every=snapshot_every)
         self.loop = FitLoop(self.guard, log_every)
 
     # -- training --------------------------------------------------------------
@@ -247,3 +261,11 @@ class EncDecPredictor(Checkpointed):
 
     def memory_bytes(self) -> int:
         return num_bytes(self.net)
+
+
+@PREDICTORS.register("unet")
+class UNetPredictor(EncDecPredictor):
+    """The paper's predictor with U-Net skip connections (module docstring): the same training, state and use."""
+
+    name = "unet"
+    skips = True
