@@ -7,7 +7,7 @@ import pytest
 import torch
 
 from conftest import run_tiny
-from crilx.replay.cril import end_on_argmax, end_on_peak, imagine
+from crilx.replay.cril import end_on_argmax, end_on_peak, end_on_peak_move, imagine
 from crilx.sim.actions import STOP
 
 
@@ -48,6 +48,8 @@ def test_peak_end_stops_where_p_stop_peaks_after_the_shortest_demonstration():
     assert lengths.tolist() == [4, 2, 3]
     lengths, stops = end_on_argmax(p_stop, said, min_length=3)
     assert lengths.tolist() == [4, 2, 4] and stops.tolist() == [False, True, False]
+    lengths, stops = end_on_peak_move(p_stop, said, min_length=3)  # the peak's lengths, stop only where said
+    assert lengths.tolist() == [4, 2, 3] and stops.tolist() == [False, True, False]
 
 
 class _PeakingPolicy(torch.nn.Module):

@@ -61,7 +61,8 @@ budget:
   predictor_rollout_steps: 1  # the predictor learns from runs of this many chained transitions, its predictions
                               # fed back (crilx.models.predictor); 1: single transitions, the paper's
   imagine_end: argmax   # where cril's imagined trajectories end: argmax (the paper's: the first frame the policy
-                        # says stop on, else the cap) or peak (else where p(stop) peaks; crilx.replay.cril)
+                        # says stop on, else the cap), peak (else where p(stop) peaks, labelled stop) or
+                        # peak_move (ends there too, stop only where said; crilx.replay.cril)
   replay_steps_per: stage  # generator and predictor steps are a stage's (the paper's), or each task's that the
                            # models hold after the stage (task: k x the steps once they must draw k tasks;
                            # crilx.replay.generative.STEP_RULES)

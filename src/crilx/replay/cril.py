@@ -48,7 +48,20 @@ def end_on_peak(p_stop: np.ndarray, said_stop: np.ndarray, min_length: int) -> t
     return end + 1, np.ones(p_stop.shape[1], dtype=bool)
 
 
-IMAGINATION_ENDS = {"argmax": end_on_argmax, "peak": end_on_peak}
+def end_on_peak_move(p_stop: np.ndarray, said_stop: np.ndarray, min_length: int) -> tuple[np.ndarray, np.ndarray]:
+    """Where `end_on_peak` ends, but labelled stop only where the policy said stop; a trajectory cut at its peak
+    ends on the move the policy chose there.
+
+    Why: a stop can only end an episode early (Meta-World ends it on success), so a stop label on a frame where
+    the task is not done teaches early stops. Once imagined frames keep the scene sharp (the `unet` predictor),
+    the peak frame looks like a real mid-task frame, often before the imagined arm has reached its goal, and a
+    stop learned there carries over to the real frames of tasks that look alike.
+    """
+    lengths, _ = end_on_peak(p_stop, said_stop, min_length)
+    return lengths, said_stop[lengths - 1, np.arange(p_stop.shape[1])]
+
+
+IMAGINATION_ENDS = {"argmax": end_on_argmax, "peak": end_on_peak, "peak_move": end_on_peak_move}
 
 
 @torch.inference_mode()
