@@ -26,7 +26,8 @@ CPU = torch.device("cpu")
 
 
 def test_training_benchmarks_run_and_report_ratios():
-    for out in (bench_policy(2, 4, CPU), bench_predictor(2, 4, CPU, 8), bench_wgangp(5, 4, CPU, 8)):
+    for out in (bench_policy(2, 4, CPU), bench_predictor(2, 4, CPU, 8), bench_predictor(2, 4, CPU, 8, "unet"),
+                bench_wgangp(5, 4, CPU, 8)):
         assert out["pipeline_samples_s"] > 0 and out["model_samples_s"] > 0 and out["ratio"] > 0
     gan = bench_wgangp(5, 8, CPU, 8)
     assert gan["gp_samples"] == 2 and gan["gp_subset_samples_s"] > 0

@@ -180,11 +180,11 @@ def bench_policy_precision(steps: int, batch: int, device: torch.device) -> dict
     return {"batch": batch, "steps": steps, "native_bf16": native, "rows": rows}
 
 
-def bench_predictor(steps: int, batch: int, device: torch.device, width: int) -> dict[str, Any]:
+def bench_predictor(steps: int, batch: int, device: torch.device, width: int, name: str = "encdec") -> dict[str, Any]:
     from crilx.models.registry import PREDICTORS
 
     data = _fake(2000)
-    pred = PREDICTORS.build("encdec", num_tasks=2, num_actions=7, device=device, seed=0, base_channels=width)
+    pred = PREDICTORS.build(name, num_tasks=2, num_actions=7, device=device, seed=0, base_channels=width)
     pred.fit(data, 2, batch)
     pipeline = _rate(steps * batch, lambda: pred.fit(data, steps, batch))
     x = torch.rand(batch, 3, 64, 64, device=device) * 2 - 1
@@ -358,6 +358,7 @@ def main(argv: list[str] | None = None) -> int:
         ("policy", lambda: bench_policy(k(60 if big else 15), 1024 if big else 64, device)),
         ("policy_precision", lambda: bench_policy_precision(k(60 if big else 15), 1024 if big else 64, device)),
         ("predictor", lambda: bench_predictor(k(60 if big else 10), 256 if big else 64, device, 64)),
+        ("predictor_unet", lambda: bench_predictor(k(60 if big else 10), 256 if big else 64, device, 64, "unet")),
         ("wgangp_critic", lambda: bench_wgangp(k(60 if big else 10), 64 if big else 32, device, 64)),
         ("cril_generation", lambda: bench_cril_generation(k(200 if big else 20), 40, device, 64)),
         ("rollouts", lambda: bench_rollouts(k(4), device)),
@@ -389,7 +390,9 @@ def format_table(r: dict[str, Any]) -> str:
     lines.append(f"{'collect vs render+physics':<34}{c['collect_fps']:>14.1f}{c['render_plus_physics_fps']:>14.1f}"
                  f"{c['ratio_vs_simulator']:>8.2f}  (physics alone {c['physics_fps']:.0f} frames/s: it limits the first ratio)")
     for key, label in (("policy", "policy train samples/s"), ("predictor", "predictor train samples/s"),
-                       ("wgangp_critic", "WGAN-GP critic samples/s")):
+                       ("predictor_unet", "U-Net predictor samples/s"), ("wgangp_critic", "WGAN-GP critic samples/s")):
+        if key not in r:  # a record from before the U-Net predictor
+            continue
         v = r[key]
         lines.append(f"{label + ' (b' + str(v['batch']) + ')':<34}{v['pipeline_samples_s']:>14.1f}"
                      f"{v['model_samples_s']:>14.1f}{v['ratio']:>8.2f}  >= 0.9")
