@@ -64,7 +64,7 @@ def test_format_table_shows_the_new_figures():
         "collection": {"collect_fps": 1.0, "render_fps": 1.0, "render_plus_physics_fps": 1.0, "ratio": 1.0,
                        "ratio_vs_simulator": 1.0, "physics_fps": 1.0},
         **{k: {"batch": 4, "pipeline_samples_s": 1.0, "model_samples_s": 2.0, "ratio": 0.5, "flops_per_sample": 1e6}
-           for k in ("policy", "predictor", "wgangp_critic")},
+           for k in ("policy", "predictor", "predictor_unet", "wgangp_critic")},
         "cril_generation": {"frames_s": 1.0}, "rollouts": {"episodes_s": 1.0, "moves_s": 1.0},
         "paper_data": {"gib": 0.5}, "quick_runs": [],
         "policy_precision": {"batch": 4, "native_bf16": False, "rows": {
@@ -78,6 +78,7 @@ def test_format_table_shows_the_new_figures():
     assert "conv limit GFLOP/s" in table and "policy model GFLOP/s" in table
     assert "WGAN-GP critic pipeline GFLOP/s" in table and "policy samples/s channels-last" in table
     assert "skipped" in table
+    assert "U-Net predictor samples/s" in table
 
 
 def _trained(seed: int = 0, **settings) -> tuple[PolicyTrainer, dict]:

@@ -65,7 +65,7 @@ for s in steps:
         cr, nr = arm(f[:T])
         for h in HORIZONS:
             if h < T:
-                mse = float(((pred[h].astype(np.float64) - f[h]) / 255).__pow__(2).mean())
+                mse = float((((pred[h].astype(np.float64) - f[h]) / 255) ** 2).mean())
                 rows[h].append((np.linalg.norm(cr[h] - cr[0]), np.linalg.norm(cp[h] - cp[0]), nr[h], npx[h], mse))
     cells = []
     for h in HORIZONS:

@@ -391,8 +391,6 @@ def format_table(r: dict[str, Any]) -> str:
                  f"{c['ratio_vs_simulator']:>8.2f}  (physics alone {c['physics_fps']:.0f} frames/s: it limits the first ratio)")
     for key, label in (("policy", "policy train samples/s"), ("predictor", "predictor train samples/s"),
                        ("predictor_unet", "U-Net predictor samples/s"), ("wgangp_critic", "WGAN-GP critic samples/s")):
-        if key not in r:  # a record from before the U-Net predictor
-            continue
         v = r[key]
         lines.append(f"{label + ' (b' + str(v['batch']) + ')':<34}{v['pipeline_samples_s']:>14.1f}"
                      f"{v['model_samples_s']:>14.1f}{v['ratio']:>8.2f}  >= 0.9")

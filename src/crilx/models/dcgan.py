@@ -66,18 +66,19 @@ class DCGANDecoder(nn.Module):
             layers.append(nn.Tanh())
         self.net = nn.Sequential(*layers)
         self.in_dim = in_dim
-        self.has_skips = skip_channels is not None
+        # layer index -> which skip it reads: every upsampling convolution but the first (1x1 -> 4x4)
+        ups = [i for i, m in enumerate(self.net) if isinstance(m, nn.ConvTranspose2d)][1:]
+        self.skip_at = {i: k for k, i in enumerate(ups)} if skip_channels is not None else {}
 
     def forward(self, code: torch.Tensor, skips: list[torch.Tensor] | None = None) -> torch.Tensor:
         x = code.view(code.shape[0], self.in_dim, 1, 1)
-        if skips is None:
-            if self.has_skips:
-                raise ValueError("this decoder was built with skip connections; pass the encoder's levels")
+        if not self.skip_at:
             return self.net(x)
-        upsampling = [i for i, m in enumerate(self.net) if isinstance(m, nn.ConvTranspose2d)][1:]
+        if skips is None:
+            raise ValueError("this decoder was built with skip connections; pass the encoder's levels")
         for i, layer in enumerate(self.net):
-            if i in upsampling:
-                x = torch.cat([x, skips[upsampling.index(i)]], 1)
+            if i in self.skip_at:
+                x = torch.cat([x, skips[self.skip_at[i]]], 1)
             x = layer(x)
         return x
 

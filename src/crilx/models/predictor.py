@@ -94,10 +94,12 @@ class EncoderDecoder(nn.Module):
 
     def forward(self, frames: torch.Tensor, actions: torch.Tensor, tasks: torch.Tensor) -> torch.Tensor:
         cond = torch.cat([one_hot(tasks, self.num_tasks), one_hot(actions, self.num_actions)], 1)
-        conv, to_code = self.encoder[0], self.encoder[1:]
-        levels = conv.levels(frames)  # 32x32 ... 4x4
-        code = torch.cat([to_code(levels[-1]), self.embed(cond)], 1)
-        out = self.decoder(code, levels[::-1] if self.skips else None)
+        if self.skips:
+            conv, to_code, flat = self.encoder
+            levels = conv.levels(frames)  # 32x32 ... 4x4
+            out = self.decoder(torch.cat([flat(to_code(levels[-1])), self.embed(cond)], 1), levels[::-1])
+        else:
+            out = self.decoder(torch.cat([self.encoder(frames), self.embed(cond)], 1))
         return (frames + out).clamp(-1.0, 1.0) if self.residual else out
 
 
