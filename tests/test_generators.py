@@ -140,6 +140,48 @@ def test_task_bias_draws_each_tasks_mean_scene_from_the_first_step():
     assert plain.gen.task_bias is None and not any("task_bias" in k for k in plain.gen.state_dict())
 
 
+def test_task_bias_modes_draw_each_scene_of_a_task_from_the_first_step():
+    # task 0: a bright square on the left in half of its frames, on the right in the other half; task 1: flat
+    rng = np.random.default_rng(0)
+    frames = np.full((48, 64, 64, 3), 60, np.uint8) + rng.integers(0, 8, (48, 64, 64, 3)).astype(np.uint8)
+    tasks = np.array([0] * 32 + [1] * 16)
+    frames[0:32:2, 20:40, 4:24] = 230
+    frames[1:32:2, 20:40, 40:60] = 230
+    gen = _build("wgangp", task_bias=True, task_bias_modes=2)
+    gen.fit(frames, tasks, steps=1, batch_size=8)  # the weights know nothing, the two bias images do
+    x = gen.sample(400, 0).astype(float)
+    left, right = x[:, 20:40, 4:24].mean((1, 2, 3)), x[:, 20:40, 40:60].mean((1, 2, 3))
+    assert ((left > 150) ^ (right > 150)).all()  # every sample is one of the two scenes, not their average
+    assert 0.4 < (left > 150).mean() < 0.6  # each bias image as likely as the other
+    one = _build("wgangp", task_bias=True)
+    one.fit(frames, tasks, steps=1, batch_size=8)
+    y = one.sample(50, 0).astype(float)
+    assert (y[:, 20:40, 4:24].mean((1, 2, 3)) < 200).all()  # one bias image: the average scene, both squares faint
+    flat = gen.sample(50, 1).astype(float)[:, 20:40, 4:60].mean()
+    assert abs(flat - 63.5) < 25  # a task of one scene: both its bias images are that scene
+    assert gen.memory_bytes() - one.memory_bytes() >= 2 * (2 * 3 * 64 * 64 * 4)  # one more image a task, twice
+    again = _build("wgangp", task_bias=True, task_bias_modes=2)
+    again.fit(frames, tasks, steps=1, batch_size=8)
+    assert np.array_equal(again.sample(16, 0), gen_sample_after(frames, tasks))  # the same frames, the same images
+
+
+def gen_sample_after(frames, tasks):
+    gen = _build("wgangp", task_bias=True, task_bias_modes=2)
+    gen.fit(frames, tasks, steps=1, batch_size=8)
+    return gen.sample(16, 0)
+
+
+def test_principal_group_means_average_equal_groups_never_single_frames():
+    from crilx.models.dcgan import principal_group_means
+
+    x = torch.arange(10, dtype=torch.float32)[:, None] * torch.ones(1, 5)  # ten frames on a line
+    means = principal_group_means(x, 2)
+    assert sorted(means[:, 0].tolist()) == [2.0, 7.0]  # the means of frames 0-4 and 5-9
+    few = principal_group_means(x[:5], 4)  # five frames: two groups at most, repeated to fill four
+    assert len(few) == 4 and len(set(few[:, 0].tolist())) == 2
+    assert torch.equal(principal_group_means(x, 1)[0], x.mean(0))
+
+
 def test_task_bias_and_augment_resume_exactly():
     frames, tasks = _data()
     kw = {"task_bias": True, "augment": ["color", "translation", "cutout"]}

@@ -187,6 +187,7 @@ class WGANGPSchema(FitSchema):
     ema_decay: float = MISSING
     augment: list[str] = field(default_factory=list)
     task_bias: bool = False
+    task_bias_modes: int = 1
 
 
 @dataclass

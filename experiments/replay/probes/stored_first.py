@@ -52,5 +52,5 @@ class StoredFirstFrames:
 if __name__ == "__main__":
     from crilx.cli.train import main
 
-    sys.argv = [sys.argv[0], *sys.argv[1:], f"generator.name={NAME}"]
+    sys.argv = [sys.argv[0], f"generator.name={NAME}", *sys.argv[1:]]  # before any -m, which must come last
     main()

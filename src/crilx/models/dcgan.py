@@ -115,30 +115,51 @@ class DCGANEncoder(nn.Module):
 
 
 class TaskBias(nn.Module):
-    """A learned output-bias image per task, added to a generator's pre-tanh output.
+    """A learned output-bias image per task, added to a generator's pre-tanh output; optionally a few per task.
 
     Why: every first frame (and most frames) of a task show the same scene -- table, arm, walls, the
     object -- so a generator that starts from the task's mean real frame draws the scene from its first
     step, and its weights only have to learn what varies. `set_from` initialises a task's bias once, the
     first time real frames of it are seen (atanh of their mean, so that tanh gives the mean back); after
     that it is trained like any weight, and kept in the state like any weight: 3 x 64 x 64 numbers a task.
+
+    With `modes` = K > 1 a task holds K bias images: the means of K equal groups of its real frames, grouped
+    along the frames' first principal component (for a task whose object moves between episodes, where the
+    object lies). Why: a generator that has learned only its bias draws one scene a task, the average over
+    every episode's object place, and its replay then teaches the policy the path to one average object
+    (`experiments/replay/README.md`, section 10). K group means start it from K places instead, and the first
+    latent coordinate picks one (`mode_of`, each with probability 1/K), so every sample is still drawn from z
+    and the task alone. Each image averages N/K frames, never fewer than two (K is lowered where a task has
+    fewer than 2K frames): a summary of the task's frames, like the mean, not kept frames. The memory is K
+    images a task, counted with the generator's weights.
     """
 
-    def __init__(self, num_tasks: int) -> None:
+    def __init__(self, num_tasks: int, modes: int = 1) -> None:
         super().__init__()
-        self.bias = nn.Parameter(torch.zeros(num_tasks, 3, IMAGE_SIZE, IMAGE_SIZE))
+        if modes < 1:
+            raise ValueError(f"task bias modes must be a positive number, got {modes}")
+        self.modes = int(modes)
+        self.bias = nn.Parameter(torch.zeros(num_tasks * self.modes, 3, IMAGE_SIZE, IMAGE_SIZE))
         self.register_buffer("is_set", torch.zeros(num_tasks, dtype=torch.bool))
 
-    def forward(self, pre: torch.Tensor, task: torch.Tensor) -> torch.Tensor:
-        return pre + self.bias[task]
+    def forward(self, pre: torch.Tensor, task: torch.Tensor, mode: torch.Tensor | None = None) -> torch.Tensor:
+        return pre + self.bias[task * self.modes + (0 if mode is None else mode)]
+
+    def mode_of(self, z0: torch.Tensor) -> torch.Tensor | None:
+        """z0 (B,) standard normal -> (B,) the bias image each sample starts from, uniform over the K; None with
+        a single bias image a task."""
+        if self.modes == 1:
+            return None
+        return (torch.special.ndtr(z0) * self.modes).long().clamp_(0, self.modes - 1)
 
     @torch.no_grad()
     def set_from(self, images: torch.Tensor, tasks: torch.Tensor) -> list[int]:
         """images (N, 64, 64, 3) uint8 with tasks (N,): set the bias of each task not set before; the tasks set."""
         fresh = [int(t) for t in torch.unique(tasks) if not self.is_set[int(t)]]
         for t in fresh:
-            mean = uint8_to_float(images[tasks == t]).mean(0)
-            self.bias[t] = torch.atanh(mean.clamp(-0.95, 0.95))
+            frames = uint8_to_float(images[tasks == t])
+            centres = principal_group_means(frames, self.modes)
+            self.bias[t * self.modes : (t + 1) * self.modes] = torch.atanh(centres.clamp(-0.95, 0.95))
             self.is_set[t] = True
         return fresh
 
@@ -146,8 +167,24 @@ class TaskBias(nn.Module):
     def copy_tasks(self, other: TaskBias, tasks: list[int]) -> None:
         """Take `other`'s bias for `tasks` (an averaged copy of a generator follows its live one's initialisation)."""
         for t in tasks:
-            self.bias[t] = other.bias[t]
+            rows = slice(t * self.modes, (t + 1) * self.modes)
+            self.bias[rows] = other.bias[rows]
             self.is_set[t] = True
+
+
+def principal_group_means(frames: torch.Tensor, k: int) -> torch.Tensor:
+    """frames (N, ...) -> (k, ...): the means of k equal groups of the frames in the order of their first
+    principal component; with fewer than 2k frames, N // 2 groups (at least one), repeated in turn to fill k.
+    k = 1 is the mean of all."""
+    if k == 1 or len(frames) < 4:
+        return frames.mean(0, keepdim=True).expand(k, *frames.shape[1:]).clone()
+    flat = frames.flatten(1).double()
+    centred = flat - flat.mean(0)
+    _, _, vh = torch.linalg.svd(centred, full_matrices=False)
+    order = torch.argsort(centred @ vh[0])
+    groups = torch.tensor_split(order, min(k, len(frames) // 2))
+    means = torch.stack([frames[g].mean(0) for g in groups])
+    return means[torch.arange(k) % len(means)]
 
 
 def seed_task_bias(live: nn.Module, averaged: nn.Module, images: torch.Tensor, tasks: torch.Tensor) -> None:

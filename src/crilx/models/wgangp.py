@@ -37,7 +37,10 @@ Three options for learning from a few frames in a few hundred steps (all off in 
   a task's real frames the first time the task is fitted. The scene of a task's first frames (table, arm,
   walls) is the same in every episode; with the bias the generator draws it from its first step and its
   weights only have to learn what varies (where the object or goal is). It is a generator parameter
-  (counted in `memory_bytes`), not kept data: it is trained like every other.
+  (counted in `memory_bytes`), not kept data: it is trained like every other. `task_bias_modes` K > 1 keeps
+  K such images a task, the means of K equal groups of its real frames along their first principal
+  component, the first latent coordinate picking one: the generator starts from K scenes instead of the
+  average one.
 - `batch_std`: the critic sees how much the features of each task's frames in a batch spread
   (`ConditionalCritic`). With the task bias, a generator that has learned only the bias draws the task's mean
   scene for every z (variety about 0.35 of the real first frames at the quick budget); the spread is what tells
@@ -80,15 +83,19 @@ from crilx.train.state import Checkpointed
 class ConditionalGenerator(nn.Module):
     """forward: z (B, z_dim), task (B,) int -> (B, 3, 64, 64) in [-1, 1]."""
 
-    def __init__(self, z_dim: int, num_tasks: int, base: int, task_bias: bool = False) -> None:
+    def __init__(self, z_dim: int, num_tasks: int, base: int, task_bias: bool = False, task_bias_modes: int = 1) -> None:
         super().__init__()
         self.num_tasks = num_tasks
         self.decoder = DCGANDecoder(z_dim + num_tasks, base, norm="batch", out_activation=False)
-        self.task_bias = TaskBias(num_tasks) if task_bias else None
+        self.task_bias = TaskBias(num_tasks, task_bias_modes) if task_bias else None
 
     def forward(self, z: torch.Tensor, task: torch.Tensor) -> torch.Tensor:
         pre = self.decoder(torch.cat([z, one_hot(task, self.num_tasks)], 1))
-        return torch.tanh(pre if self.task_bias is None else self.task_bias(pre, task))
+        if self.task_bias is None:
+            return torch.tanh(pre)
+        # the first latent coordinate, standard normal, picks the bias image: z alone still decides the sample
+        mode = self.task_bias.mode_of(z[:, 0])
+        return torch.tanh(self.task_bias(pre, task, mode))
 
 
 BATCH_STD = ("none", "mean", "features")
@@ -164,7 +171,7 @@ class WGANGP(Checkpointed):
         lambda_gp: float = 10.0, n_critic: int = 5, gp_samples: int | None = None,  # loss
         lr: float = 2e-4, betas: Sequence[float] = (0.0, 0.9),  # optimiser
         critic_norm: str = "layer", conditioning: str = "projection", batch_std: str = "none",  # critic
-        augment: Sequence[str] = (), task_bias: bool = False,  # few-frame options (module docstring)
+        augment: Sequence[str] = (), task_bias: bool = False, task_bias_modes: int = 1,  # few-frame options
         ema_decay: float = 0.999, bn_recalibration_batches: int = 8, sample_batch: int = 256,  # averaged copy, sampling
         snapshot_every: int = 100, log_every: int = 50,  # the fit loop's: guard snapshots, log records
     ) -> None:
@@ -181,7 +188,9 @@ class WGANGP(Checkpointed):
         self.sample_batch = sample_batch
         self.augment = check_policy(augment)
         self.gen = seeded(
-            seed, lambda: dcgan_initialised(ConditionalGenerator(z_dim, num_tasks, base_channels, task_bias))
+            seed, lambda: dcgan_initialised(
+                ConditionalGenerator(z_dim, num_tasks, base_channels, task_bias, task_bias_modes)
+            )
         ).to(self.device)
         self.critic = seeded(
             seed + 1, lambda: dcgan_initialised(
