@@ -39,6 +39,7 @@ BAD = [
     (["+method=dgr", "generator.batch_std=std"],
      "generator.batch_std=std is unknown for generator=wgangp; allowed: none, mean, features"),
     (["+method=cril", "generator.task_bias_modes=0"], "generator.task_bias_modes=0 is invalid; allowed: 1, or K > 1"),
+    (["+method=tdgr", "budget.gan_task_bias_modes=0"], "budget.gan_task_bias_modes=0 is invalid; allowed: 1, or K > 1"),
     (["+method=cril", "budget.gan_task_bias=false", "generator.task_bias_modes=4"],
      "generator.task_bias_modes=4 is invalid; allowed: 1, or K > 1 with generator.task_bias=true"),
     (["+method=cril", "generator.conditioning=concat"],

@@ -203,3 +203,16 @@ def test_task_bias_draws_each_tasks_mean_frame_from_the_first_step(trajs: Trajec
         want = trajs.frames[frame_task == task].reshape(-1, 3).mean(0)
         assert np.abs(got - want).max() < 25, (task, got, want)
     assert build().generator.task_bias is None
+
+
+def test_task_bias_modes_start_clips_from_several_scenes_of_a_task(trajs: Trajectories) -> None:
+    spread = {}
+    for modes in (1, 2):
+        model = build(task_bias=True, task_bias_modes=modes)
+        model.fit(trajs, steps=1, batch_size=2)  # the weights know nothing yet: the bias images decide the frames
+        x = model.sample(24, 0).astype(float)
+        spread[modes] = np.abs(x[:, None] - x[None]).mean()
+        clips = model.sample_trajectories(6, 0, [4] * 6)
+        assert all(np.abs(c.astype(float) - c[:1]).mean() < 1.0 for c in clips)  # one bias image a clip, every step
+    assert spread[2] > 2 * spread[1], spread  # two group means apart, against one mean frame for every clip
+

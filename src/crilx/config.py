@@ -71,6 +71,7 @@ class BudgetSchema:
     video_clip: int = 16
     gan_width: int = 64
     gan_task_bias: bool = False
+    gan_task_bias_modes: int = 1
     predictor_width: int = 64
     predictor_rollout_steps: int = 1
     imagine_end: str = "argmax"
@@ -209,6 +210,7 @@ class MoCoGANSchema(FitSchema):
     gp_lambda: float = MISSING
     ema_decay: float = MISSING
     task_bias: bool = False
+    task_bias_modes: int = 1
 
 
 @dataclass

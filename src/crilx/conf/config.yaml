@@ -57,6 +57,7 @@ budget:
   gan_width: 64         # base channels of the image generators and critics (the paper's 64)
   gan_task_bias: false  # GAN generators add a per-task output-bias image set from the task's mean real frame
                         # (crilx.models.wgangp): the scene from the first step, for budgets of a few hundred steps
+  gan_task_bias_modes: 1  # with gan_task_bias: K bias images a task, the means of K groups of its real frames
   predictor_width: 64
   predictor_rollout_steps: 1  # the predictor learns from runs of this many chained transitions, its predictions
                               # fed back (crilx.models.predictor); 1: single transitions, the paper's

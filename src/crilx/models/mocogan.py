@@ -74,6 +74,8 @@ class MoCoGANConfig:
     """decay of the sampling copy of the generator; 0 samples from the live generator"""
     task_bias: bool = False
     """a per-task output-bias image set from the task's mean real frame (`crilx.models.dcgan.TaskBias`)"""
+    task_bias_modes: int = 1
+    """with task_bias: K bias images a task, the means of K groups of its real frames; a clip's content code picks one"""
     log_every: int = 100
     """steps between calls of `fit`'s `log`"""
     render_chunk: int = 512
@@ -148,7 +150,8 @@ class MoCoGAN:
         cfg = self.cfg
         with torch.random.fork_rng(devices=[]):  # the same weights whatever the device, global RNG untouched
             torch.manual_seed(seed)
-            self.generator = VideoGenerator(num_tasks, cfg.dim_content, cfg.dim_motion, cfg.gen_base, cfg.task_bias)
+            self.generator = VideoGenerator(num_tasks, cfg.dim_content, cfg.dim_motion, cfg.gen_base, cfg.task_bias,
+                                            cfg.task_bias_modes)
             self.image_critic = ImageCritic(num_tasks, cfg.critic_base)
             self.video_critic = VideoCritic(num_tasks, cfg.video_critic_base or cfg.critic_base)
         for m in self._modules():

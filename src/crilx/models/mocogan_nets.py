@@ -71,13 +71,13 @@ class VideoGenerator(nn.Module):
     """
 
     def __init__(self, num_tasks: int, dim_content: int = 50, dim_motion: int = 10, base: int = 64,
-                 task_bias: bool = False) -> None:
+                 task_bias: bool = False, task_bias_modes: int = 1) -> None:
         super().__init__()
         self.num_tasks, self.dim_content, self.dim_motion = num_tasks, dim_content, dim_motion
         self.motion = MotionGRU(dim_motion, dim_motion, num_tasks)
         self.frames = DCGANDecoder(self.latent_dim, base=base, out_channels=3, norm="batch", out_activation=False)
         self.frames.apply(dcgan_init)
-        self.task_bias = TaskBias(num_tasks) if task_bias else None  # the task's mean frame (crilx.models.dcgan)
+        self.task_bias = TaskBias(num_tasks, task_bias_modes) if task_bias else None  # (crilx.models.dcgan)
 
     @property
     def latent_dim(self) -> int:
@@ -98,7 +98,9 @@ class VideoGenerator(nn.Module):
         """(M, latent_dim) -> (M, 3, 64, 64) frames in [-1, 1]."""
         pre = self.frames(latents)
         if self.task_bias is not None:
-            pre = self.task_bias(pre, latents[:, -self.num_tasks :].argmax(1))  # the latent ends with the one-hot task
+            # the latent ends with the one-hot task; its first coordinate, the clip's content code, picks the bias image
+            task, mode = latents[:, -self.num_tasks :].argmax(1), self.task_bias.mode_of(latents[:, 0])
+            pre = self.task_bias(pre, task, mode)
         return torch.tanh(pre)
 
     def clips(self, task: torch.Tensor, length: int, rng: torch.Generator) -> torch.Tensor:

@@ -18,3 +18,4 @@ n_critic: 5
 gp_lambda: 10.0
 ema_decay: 0.999
 task_bias: ${budget.gan_task_bias}   # a per-task output-bias image set from the task's mean real frame
+task_bias_modes: ${budget.gan_task_bias_modes}   # K bias images a task, means of K groups of its real frames

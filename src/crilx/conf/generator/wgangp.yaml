@@ -19,4 +19,4 @@ batch_std: none         # the critic sees each task's feature spread in a batch:
 ema_decay: 0.999
 augment: []             # differentiable augmentation of what the critic sees: color, translation, cutout
 task_bias: ${budget.gan_task_bias}   # a per-task output-bias image set from the task's mean real frame
-task_bias_modes: 1      # with task_bias: K bias images a task, means of K groups of its real frames (1: its mean)
+task_bias_modes: ${budget.gan_task_bias_modes}   # K bias images a task, means of K groups of its real frames
