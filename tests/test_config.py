@@ -54,6 +54,10 @@ def test_presets_set_budgets_that_components_read():
     assert smoke.generator.task_bias and not paper.generator.task_bias
     assert compose_config(["+method=tdgr"]).generator.task_bias
     assert compose_config(["+method=dgr", "preset=paper"]).generator.task_bias is False
+    # the number of bias images is one budget rule too: every GAN generator reads it, one image by default
+    assert {compose_config([f"+method={m}"]).generator.task_bias_modes for m in ("cril", "dgr", "tdgr")} == {1}
+    assert {compose_config([f"+method={m}", "budget.gan_task_bias_modes=3"]).generator.task_bias_modes
+            for m in ("cril", "dgr", "tdgr")} == {3}
     assert (smoke.predictor.rollout_steps, paper.predictor.rollout_steps) == (4, 1)  # the paper's single transitions
 
 
