@@ -9,7 +9,8 @@ predictor, imagination, budgets and evaluation. Run like `crilx`, with the gener
         progress=false out_root=/work/runs_stored
 
 The wgangp config node stays in place for its keys; its hyperparameters are ignored, and the run's `spent`
-shows 0 generator updates.
+shows 0 generator updates. Use Hydra's basic launcher (seeds one after another; several processes for several at
+a time): the generator is registered in this file, which joblib's worker processes do not import.
 """
 import sys
 
