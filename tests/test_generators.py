@@ -160,15 +160,12 @@ def test_task_bias_modes_draw_each_scene_of_a_task_from_the_first_step():
     flat = gen.sample(50, 1).astype(float)[:, 20:40, 4:60].mean()
     assert abs(flat - 63.5) < 25  # a task of one scene: both its bias images are that scene
     assert gen.memory_bytes() - one.memory_bytes() >= 2 * (2 * 3 * 64 * 64 * 4)  # one more image a task, twice
-    again = _build("wgangp", task_bias=True, task_bias_modes=2)
-    again.fit(frames, tasks, steps=1, batch_size=8)
-    assert np.array_equal(again.sample(16, 0), gen_sample_after(frames, tasks))  # the same frames, the same images
-
-
-def gen_sample_after(frames, tasks):
-    gen = _build("wgangp", task_bias=True, task_bias_modes=2)
-    gen.fit(frames, tasks, steps=1, batch_size=8)
-    return gen.sample(16, 0)
+    twice = []
+    for _ in range(2):
+        again = _build("wgangp", task_bias=True, task_bias_modes=2)
+        again.fit(frames, tasks, steps=1, batch_size=8)
+        twice.append(again.sample(16, 0))
+    assert np.array_equal(*twice)  # the same frames, the same images
 
 
 def test_principal_group_means_average_equal_groups_never_single_frames():

@@ -90,14 +90,12 @@ def check_settings(cfg: DictConfig) -> None:
         if not native_bf16(device):
             raise ConfigError("train.bf16=true is invalid here: this machine has no native bf16 (AMX, AVX-512 BF16 "
                               "or a bf16 GPU), where autocast is slower than fp32; allowed: train.bf16=false")
-    shared = cfg.budget.get("gan_task_bias_modes", 1)
-    if shared < 1 or (shared > 1 and not cfg.budget.gan_task_bias):
-        raise ConfigError(f"budget.gan_task_bias_modes={shared} is invalid; allowed: 1, or K > 1 with "
-                          "budget.gan_task_bias=true (K bias images a task)")
-    modes = (cfg.get("generator") or {}).get("task_bias_modes")
-    if modes is not None and (modes < 1 or (modes > 1 and not cfg.generator.get("task_bias"))):
-        raise ConfigError(f"generator.task_bias_modes={modes} is invalid; allowed: 1, or K > 1 with "
-                          "generator.task_bias=true (K bias images a task)")
+    generator = cfg.get("generator") or {}
+    for key, modes, bias in (("budget.gan_task_bias", cfg.budget.get("gan_task_bias_modes"), cfg.budget.gan_task_bias),
+                             ("generator.task_bias", generator.get("task_bias_modes"), generator.get("task_bias"))):
+        if modes is not None and (modes < 1 or (modes > 1 and not bias)):
+            raise ConfigError(f"{key}_modes={modes} is invalid; allowed: 1, or K > 1 with {key}=true "
+                              "(K bias images a task)")
     tau = cfg.eval.get("stop_threshold")
     if tau is not None and not 0.0 < tau <= 1.0:
         raise ConfigError(f"eval.stop_threshold={tau} is invalid; allowed: a probability in (0, 1], or null (argmax)")

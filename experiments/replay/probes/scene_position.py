@@ -11,7 +11,8 @@ store), and each run's final episode ends from results.json; then success on the
 
     python experiments/replay/probes/scene_position.py TASK LABEL=DIR [LABEL=DIR ...]
 
-Each DIR holds quick-preset runs (`*/seed=*/results.json`); episodes are pooled over their seeds.
+Each DIR holds quick-preset runs (found and loaded by the report's own reader; runs not yet complete are left
+out); episodes are pooled over their seeds.
 """
 import json
 import sys
@@ -23,6 +24,7 @@ from crilx.config import compose_config
 from crilx.data.split import split_episodes
 from crilx.data.store import DemoStore
 from crilx.eval.success import eval_seeds
+from crilx.report.collect import find_results, load_run
 from crilx.report.intervals import wilson
 from crilx.sim.env import DiscreteEnv
 from crilx.sources import spec_for_task
@@ -48,9 +50,9 @@ def main(task: str, arms: list[tuple[str, Path]]) -> None:
     print("| --- | ---: | ---: | ---: |")
     for label, root in arms:
         hits = {True: [], False: []}
-        files = sorted(root.glob("seed=*/results.json")) or sorted(root.glob("*/seed=*/results.json"))
+        files = [p for p in find_results(root) if load_run(p).complete]
         for path in files:
-            r = json.loads(path.read_text())
+            r = json.loads(path.read_text())  # the episode ends, which the report's Run does not keep
             index = r["tasks"].index(task)
             ends = np.asarray(r["rollouts"][-1]["episodes"][str(index)]["end"]) == "success"
             for half in (True, False):
