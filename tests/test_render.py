@@ -143,6 +143,41 @@ def test_anti_aliasing_is_a_setting_that_changes_the_frame():
     assert 0 < _changed_pixels(a, b) < 64 * 64 // 4
 
 
+def _marker_pixels(frame: np.ndarray) -> np.ndarray:
+    from crilx.sim.render import MARKER_RGB
+
+    return np.all(frame == np.asarray(MARKER_RGB, np.uint8), axis=-1)
+
+
+def test_the_goal_marker_lands_on_the_goal_where_it_is_in_view():
+    """On first frames nothing covers reach's goal: the marker must sit on the rendered dot, not beside it."""
+    plain, marked = DiscreteEnv("reach-v3"), DiscreteEnv("reach-v3", EnvSettings(goal_marker=True))
+    for seed in range(4):
+        a, b = plain.reset(seed), marked.reset(seed)
+        dot = _hidden_site(plain, [0])  # the frame without the goal site: the pixels that change are the dot
+        drawn = _changed_pixels(a, dot) > 0
+        mark = _marker_pixels(b)
+        assert 2 <= mark.sum() <= 9
+        assert (mark & drawn).sum() >= 0.75 * mark.sum()  # on the dot
+        assert _changed_pixels(a, b) == mark.sum()  # and nothing else changed
+
+
+def test_the_goal_marker_shows_the_goal_the_gripper_covers():
+    """At the end of an expert episode the gripper sits over reach's goal: plain frames lose it, marked ones not."""
+    from crilx.experts.base import make_expert, run_expert
+
+    plain, marked = DiscreteEnv("reach-v3"), DiscreteEnv("reach-v3", EnvSettings(goal_marker=True))
+    a = run_expert(plain, make_expert("reach-v3"), 3).frames[-1]
+    b = run_expert(marked, make_expert("reach-v3"), 3).frames[-1]
+    assert _changed_pixels(a, _hidden_site(plain, [0])) == 0  # hidden under the gripper
+    assert _marker_pixels(b).sum() >= 2
+
+
+def test_a_task_without_a_goal_site_has_no_marker():
+    plain, marked = DiscreteEnv("button-press-v3"), DiscreteEnv("button-press-v3", EnvSettings(goal_marker=True))
+    np.testing.assert_array_equal(plain.reset(1), marked.reset(1))
+
+
 def _python(code: str, **env: str):
     import os
     import subprocess

@@ -34,6 +34,7 @@ class EnvSchema:
     shadows: bool = False
     reflections: bool = False
     msaa_samples: int = 0
+    goal_marker: bool = False
 
 
 @dataclass

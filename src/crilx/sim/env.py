@@ -24,6 +24,7 @@ class EnvSettings:
     shadows: bool = False
     reflections: bool = False
     msaa_samples: int = 0  # multisample anti-aliasing costs 2.4x render time under OSMesa; the goal stays visible without
+    goal_marker: bool = False  # the goal site drawn over the arm that hides it (crilx.sim.render.FrameRenderer)
 
 
 class DiscreteEnv:
@@ -59,7 +60,7 @@ class DiscreteEnv:
         s = settings.frame_size
         self.renderer = (
             FrameRenderer(self.env.model, s, settings.camera, settings.shadows, settings.reflections,
-                          settings.msaa_samples)
+                          settings.msaa_samples, settings.goal_marker)
             if render else None
         )
         self.obs: np.ndarray | None = None

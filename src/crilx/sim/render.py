@@ -80,6 +80,48 @@ def ensure_backend() -> str:
     )
 
 
+# The goal marker's colour: Meta-World's own goal green (drawer, door, push, window). reach's goal site is red, the
+# colour of the arm that covers it, so a marker in its own colour would vanish against the gripper.
+MARKER_RGB = (0, 204, 0)
+
+
+def goal_site(model) -> int | None:
+    """The id of the task's visible goal site, or None where the task shows no goal (button-press, faucet-open)."""
+    import mujoco
+
+    sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, "goal")
+    if sid < 0 or model.site_rgba[sid][3] == 0:
+        return None
+    return int(sid)
+
+
+def project_sphere(model, data, camera: int, site: int, size: int) -> tuple[float, float, float]:
+    """Where a site's sphere lands in a `size`-pixel frame of a fixed camera: (column, row, radius) in pixels.
+
+    Continuous pixel coordinates (pixel i spans [i, i + 1)), top row first, as `render` returns frames; the
+    pinhole model of MuJoCo's camera (it looks along its frame's -z, fovy vertical). On frames where nothing
+    covers the goal this lands on the rendered dot to a tenth of a pixel (tests/test_render.py).
+    """
+    pos = data.site_xpos[site]
+    rot = data.cam_xmat[camera].reshape(3, 3)
+    p = rot.T @ (pos - data.cam_xpos[camera])
+    depth = -float(p[2])
+    f = (size / 2) / np.tan(np.deg2rad(float(model.cam_fovy[camera])) / 2)
+    return f * p[0] / depth + size / 2, -f * p[1] / depth + size / 2, f * float(model.site_size[site][0]) / depth
+
+
+def draw_marker(frame: np.ndarray, u: float, v: float, radius: float) -> None:
+    """Paint, in place, every pixel whose centre lies within `radius` of (u, v); at least the nearest one."""
+    h, w = frame.shape[:2]
+    cols, rows = np.arange(w) + 0.5, np.arange(h) + 0.5
+    inside = (cols[None, :] - u) ** 2 + (rows[:, None] - v) ** 2 <= radius**2
+    if not inside.any():
+        i, j = int(np.floor(v)), int(np.floor(u))
+        if 0 <= i < h and 0 <= j < w:
+            inside[i, j] = True
+    frame[inside] = MARKER_RGB
+
+
 class FrameRenderer:
     """Offscreen RGB frames of one model from one named camera, safe beside other renderers in the process.
 
@@ -87,10 +129,14 @@ class FrameRenderer:
     another context in the same process is made current or freed, OSMesa draws into
     the wrong buffer and frames come back dark or torn. Binding it before every frame
     costs nothing measurable and keeps each frame right.
+
+    `goal_marker` draws the task's goal site over everything, as a dot of the size it has where it is in view:
+    on reach the gripper covers the goal for the last 12 cm of its approach, exactly where the policy decides
+    where its level legs end (experiments/ceiling/), so the frame never shows the one thing the decision needs.
     """
 
     def __init__(self, model, size: int, camera: str, shadows: bool = False, reflections: bool = False,
-                 msaa_samples: int = 0) -> None:
+                 msaa_samples: int = 0, goal_marker: bool = False) -> None:
         ensure_backend()
         import mujoco
 
@@ -113,6 +159,8 @@ class FrameRenderer:
             raise ValueError(f"the model has no camera named '{camera}'")
         self.rect = mujoco.MjrRect(0, 0, size, size)
         self._out = np.empty((size, size, 3), np.uint8)
+        self.size = size
+        self._goal = goal_site(model) if goal_marker else None
 
     def render(self, data) -> np.ndarray:
         """(size, size, 3) uint8, top row first."""
@@ -122,7 +170,10 @@ class FrameRenderer:
         mj.mjv_updateScene(self.model, data, self.option, None, self.camera, mj.mjtCatBit.mjCAT_ALL, self.scene)
         mj.mjr_render(self.rect, self.scene, self.context)
         mj.mjr_readPixels(self._out, None, self.rect, self.context)
-        return np.flipud(self._out).copy()
+        frame = np.flipud(self._out).copy()
+        if self._goal is not None:
+            draw_marker(frame, *project_sphere(self.model, data, self.camera.fixedcamid, self._goal, self.size))
+        return frame
 
     def close(self) -> None:
         """Free this renderer's GL objects in its own context.
