@@ -60,3 +60,18 @@ def test_reach_expert_rises_once_then_never_goes_up():
         first_move = int(np.argmax(a != 5))  # 5: +z
         assert first_move >= 10 and not np.any(a[first_move:] == 5), a.tolist()
     env.close()
+
+
+def test_reach_expert_moves_y_before_x():
+    """The level legs run y first, so the leg that ends away from the goal compares across a few pixels and the
+    last one ends on the goal itself (the x leg's end)."""
+    env = DiscreteEnv("reach-v3", render=False)
+    expert = make_expert("reach-v3")
+    for seed in SEEDS:
+        a = run_expert(env, expert, seed).actions
+        level = a[int(np.argmax(a != 5)):]
+        level = level[: int(np.argmax(level == 6))] if np.any(level == 6) else level  # 6: -z, the descent
+        xs = np.flatnonzero(np.isin(level, (1, 2)))
+        ys = np.flatnonzero(np.isin(level, (3, 4)))
+        assert len(ys) and (not len(xs) or ys.max() < xs.min()), level.tolist()
+    env.close()

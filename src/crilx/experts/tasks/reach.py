@@ -6,16 +6,24 @@ only shifts where its dot lands (by about as much as 5 cm of depth does), and
 whether to go up or down at the end hinges on it. Over 60 resets 68% of the paper's
 paths need a z leg, 66% of those upward.
 
-This expert plans so that every decision is in the frame:
+This expert (version 5) plans so that every decision is in the frame:
 1. rise to `CROSSING` (the goals' highest), the same moves from the same start pose on
    every reset;
-2. move in x, then y, until the gripper sits on the camera ray through the goal: there
-   the gripper hides the dot, which is what the frame shows;
+2. move in y until the gripper is level with the camera ray through the goal, beside
+   the goal (at most 9 cm off in x, so both are in view close together), then in x onto
+   the ray: there the gripper covers the goal, which the goal marker
+   (`data.env.goal_marker`) keeps in view on top of it;
 3. descend along that ray, always -z, with a y (or x) move whenever the ray has drifted
    more than the tolerance away, until Meta-World reports success (5 cm from the goal).
 The gripper is above the goal the whole time, so "down" is always right once the dot
 is covered. Lengths stay inside the paper's 23 to 124 frames (see
 `experiments/ceiling/`).
+
+Version 3 moved x first, then y: its x leg ended on a comparison between the gripper
+and a dot 10 to 15 pixels away in y, and single-task policies replayed a fixed number
+of x moves whatever the goal (`experiments/ceiling/`); with the y leg first, the leg
+that ends far from the dot compares across at most 5 pixels, and the last level leg
+ends on the dot itself. Version 4 was a side-step plan, measured worse and dropped.
 """
 
 from __future__ import annotations
@@ -54,7 +62,7 @@ def ray_point(camera: np.ndarray, goal: np.ndarray, z: float) -> np.ndarray:
 @EXPERTS.register("reach-v3")
 @dataclass
 class ReachExpert(WaypointExpert):
-    version: str = "3"
+    version: str = "5"
 
     def plan(self, env: DiscreteEnv) -> list[Waypoint]:
         goal, cam = _goal(env), _camera(env)
@@ -68,6 +76,6 @@ class ReachExpert(WaypointExpert):
 
         return [
             Waypoint(lambda e: risen, order="z"),
-            Waypoint(lambda e: over, order="xy"),
+            Waypoint(lambda e: over, order="yx"),
             Waypoint(down_the_ray, order="yxz"),
         ]
