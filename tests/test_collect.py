@@ -125,7 +125,8 @@ def test_specs_from_config_follow_the_sequence_and_settings():
     cfg = compose_config(["preset=quick", "data.seed=5", "data.train_episodes=7", "data.heldout_episodes=2"])
     specs = specs_from_config(cfg)
     assert [s.task for s in specs] == ["reach-v3", "button-press-v3", "drawer-open-v3"]
-    assert all(s.episodes == 9 and s.seed == 5 and s.env == EnvSettings() for s in specs)
+    assert all(s.episodes == 9 and s.seed == 5 and s.env == EnvSettings(goal_marker=True) for s in specs)
+    assert specs_from_config(compose_config(["preset=paper"]))[0].env == EnvSettings()  # the paper's frames
     shadowed = specs_from_config(compose_config(["preset=quick", "data.env.shadows=true"]))
     assert shadowed[0].env.shadows and shadowed[0].key() != specs_from_config(compose_config(["preset=quick"]))[0].key()
 

@@ -11,11 +11,16 @@ task_sequence:
 data:
   train_episodes: 20
   heldout_episodes: 5
+  env:
+    goal_marker: true   # reach's goal drawn over the gripper that covers it: reach alone 0.52 -> 0.79 with the
+                        # version-5 expert, six seeds (experiments/ceiling/README.md, "The goal in view")
 train:
   epochs: 30
   steps: null
   batch_size: 32
   curve_every: 100
+  weight_average: 0.99  # end each stage on the moving average of the weights: steadies closed-loop success
+                        # (experiments/quick/NOTES.md); every method alike
 budget:
   generator_steps: 200
   generator_batch: 32
