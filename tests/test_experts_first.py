@@ -62,16 +62,24 @@ def test_reach_expert_rises_once_then_never_goes_up():
     env.close()
 
 
-def test_reach_expert_moves_y_before_x():
-    """The level legs run y first, so the leg that ends away from the goal compares across a few pixels and the
-    last one ends on the goal itself (the x leg's end)."""
-    env = DiscreteEnv("reach-v3", render=False)
+@pytest.mark.parametrize("marker", [True, False])
+def test_reach_experts_level_legs_follow_the_goal_marker(marker):
+    """With the goal marker the level legs run y first, so the leg that ends beside the goal compares across a few
+    pixels and the last one ends on the marker; on the paper's frames, x first (version 3's plan)."""
+    from crilx.experts.tasks.reach import _camera, _goal
+    from crilx.sim.env import EnvSettings
+
+    env = DiscreteEnv("reach-v3", EnvSettings(goal_marker=marker), render=False)
     expert = make_expert("reach-v3")
-    for seed in SEEDS:
+    first = (3, 4) if marker else (1, 2)  # +-y, +-x
+    legs_on_both_axes = 0
+    for seed in range(12):
+        env.reset(seed)
+        offset = ray_point(_camera(env), _goal(env), CROSSING)[:2] - env.tcp[:2]
         a = run_expert(env, expert, seed).actions
         level = a[int(np.argmax(a != 5)):]
-        level = level[: int(np.argmax(level == 6))] if np.any(level == 6) else level  # 6: -z, the descent
-        xs = np.flatnonzero(np.isin(level, (1, 2)))
-        ys = np.flatnonzero(np.isin(level, (3, 4)))
-        assert len(ys) and (not len(xs) or ys.max() < xs.min()), level.tolist()
+        if np.all(np.abs(offset) > 0.02):  # a leg on each axis
+            legs_on_both_axes += 1
+            assert level[0] in first and level[1] in first, level.tolist()
+    assert legs_on_both_axes >= 4
     env.close()

@@ -1,5 +1,5 @@
-"""Where the reach expert's level legs lose sight of the goal dot: the registered expert (version 3: x, then y
-onto the ray) against a side-step plan (x to 6 cm beside the ray, y, then the last 6 cm in x onto it), which was
+"""Where the reach expert's level legs lose sight of the goal dot: version 3 (x, then y onto the ray; registered
+until version 5 moved y first) against a side-step plan (x to 6 cm beside the ray, y, then the last 6 cm in x onto it), which was
 tried as version 4 and measured worse in closed loop (`experiments/ceiling/README.md`).
 
 For each reset it replays the expert and, on every frame of the level legs (after the rise, before the descent),
@@ -45,9 +45,23 @@ class BesideTheRay(ReachExpert):
 
 
 @dataclass
+class XThenY(ReachExpert):
+    """Version 3, registered before version 5: x first, then y onto the ray, then down it. Its version string is
+    the one its demonstrations were cached under, so runs with it find them."""
+
+    version: str = "3"
+
+    def plan(self, env: DiscreteEnv) -> list[Waypoint]:
+        full = super().plan(env)
+        over = ray_point(_camera(env), _goal(env), CROSSING)
+        return [full[0], Waypoint(lambda e: over, order="xy"), full[-1]]
+
+
+@dataclass
 class YThenX(ReachExpert):
     """Version 3 with its level legs swapped: y level with the ray point first (beside the goal, so the gripper
-    does not pass over the dot), then x onto it, then down it. The same moves, in another order."""
+    does not pass over the dot), then x onto it, then down it. The same moves, in another order: version 5's plan,
+    under the version string its probe runs were cached with."""
 
     version: str = "y-then-x"
 
@@ -91,8 +105,9 @@ if __name__ == "__main__":
     print("| plan | level moves a demonstration | of them on frames without the dot | gripper to ray when the dot was "
           "last seen, cm (mean, max) |")
     print("| --- | ---: | ---: | ---: |")
-    for name, expert in ((f"registered (version {make_expert('reach-v3').version}): x, y onto the ray",
+    for name, expert in ((f"registered (version {make_expert('reach-v3').version}): y, x onto the ray",
                           make_expert("reach-v3")),
+                         ("version 3: x, then y onto the ray", XThenY()),
                          ("side step: x to 6 cm beside, y, x", BesideTheRay()),
                          ("y, then x onto the ray", YThenX())):
         r = probe(expert, resets)

@@ -9,21 +9,26 @@ paths need a z leg, 66% of those upward.
 This expert (version 5) plans so that every decision is in the frame:
 1. rise to `CROSSING` (the goals' highest), the same moves from the same start pose on
    every reset;
-2. move in y until the gripper is level with the camera ray through the goal, beside
-   the goal (at most 9 cm off in x, so both are in view close together), then in x onto
-   the ray: there the gripper covers the goal, which the goal marker
-   (`data.env.goal_marker`) keeps in view on top of it;
+2. move level until the gripper sits on the camera ray through the goal, where it covers
+   the dot. The order of the two level legs follows what the frames show:
+   - with the goal marker (`data.env.goal_marker`, the dot drawn over the gripper): y
+     first, until the gripper is level with the ray beside the goal (at most 9 cm off
+     in x, so both are in view close together), then x onto the goal, a leg that ends
+     on the marker itself;
+   - without it (the paper's frames): x first, then y (version 3's plan). The dot is
+     hidden under the gripper for the last 12 cm of either plan, and on these frames x
+     first was measured better in closed loop;
 3. descend along that ray, always -z, with a y (or x) move whenever the ray has drifted
    more than the tolerance away, until Meta-World reports success (5 cm from the goal).
 The gripper is above the goal the whole time, so "down" is always right once the dot
 is covered. Lengths stay inside the paper's 23 to 124 frames (see
 `experiments/ceiling/`).
 
-Version 3 moved x first, then y: its x leg ended on a comparison between the gripper
-and a dot 10 to 15 pixels away in y, and single-task policies replayed a fixed number
-of x moves whatever the goal (`experiments/ceiling/`); with the y leg first, the leg
-that ends far from the dot compares across at most 5 pixels, and the last level leg
-ends on the dot itself. Version 4 was a side-step plan, measured worse and dropped.
+With x first, the x leg ends on a comparison between the gripper and a dot 10 to 15
+pixels away in y, and single-task policies replay a fixed number of x moves whatever
+the goal, marker or not; y first with the marker is the plan whose every leg ends on
+something close by in the frame (`experiments/ceiling/README.md`, "The goal in view").
+Version 4 was a side-step plan, measured worse and dropped.
 """
 
 from __future__ import annotations
@@ -76,6 +81,6 @@ class ReachExpert(WaypointExpert):
 
         return [
             Waypoint(lambda e: risen, order="z"),
-            Waypoint(lambda e: over, order="yx"),
+            Waypoint(lambda e: over, order="yx" if env.settings.goal_marker else "xy"),
             Waypoint(down_the_ray, order="yxz"),
         ]
