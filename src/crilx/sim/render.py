@@ -99,8 +99,9 @@ def project_sphere(model, data, camera: int, site: int, size: int) -> tuple[floa
     """Where a site's sphere lands in a `size`-pixel frame of a fixed camera: (column, row, radius) in pixels.
 
     Continuous pixel coordinates (pixel i spans [i, i + 1)), top row first, as `render` returns frames; the
-    pinhole model of MuJoCo's camera (it looks along its frame's -z, fovy vertical). On frames where nothing
-    covers the goal this lands on the rendered dot to a tenth of a pixel (tests/test_render.py).
+    pinhole model of MuJoCo's camera (it looks along its frame's -z, fovy vertical). On reach's first frames,
+    where nothing covers the goal, it landed within 0.2 pixel of the rendered dot's centroid (six resets, measured
+    once); tests/test_render.py checks that the marker covers the rendered dot.
     """
     pos = data.site_xpos[site]
     rot = data.cam_xmat[camera].reshape(3, 3)

@@ -1,7 +1,8 @@
 # @package _global_
 # The default: 3 tasks, 20 training demonstrations each, budgets sized for the seven-method, five-seed sweep on a
-# 2-core CPU (two runs at a time, one torch thread each): about 165-175 min estimated from the previous sweep's
-# measured cost per policy update, not yet run at these settings. Far below the paper's budgets: see preset=paper.
+# 2-core CPU (two runs at a time, one torch thread each): 179.7 min measured at cd3087c (AMD EPYC,
+# experiments/quick/NOTES.md); with the goal marker and averaged weights the sweep has not been run (per run on the
+# Intel Xeon: joint 6, rehearsal 6, cril with the U-Net 11 min). Far below the paper's budgets: see preset=paper.
 # The policy's 30 epochs (about 900-1100 updates a task) come from the measured curve of single-task success
 # against epochs in experiments/ceiling/.
 preset:
