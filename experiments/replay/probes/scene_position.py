@@ -14,7 +14,6 @@ store), and each run's final episode ends from results.json; then success on the
 Each DIR holds quick-preset runs (found and loaded by the report's own reader; runs not yet complete are left
 out); episodes are pooled over their seeds.
 """
-import json
 import sys
 from pathlib import Path
 
@@ -24,7 +23,7 @@ from crilx.config import compose_config
 from crilx.data.split import split_episodes
 from crilx.data.store import DemoStore
 from crilx.eval.success import eval_seeds
-from crilx.report.collect import find_results, load_run
+from crilx.report.collect import collect
 from crilx.report.intervals import wilson
 from crilx.sim.env import DiscreteEnv
 from crilx.sources import spec_for_task
@@ -50,11 +49,9 @@ def main(task: str, arms: list[tuple[str, Path]]) -> None:
     print("| --- | ---: | ---: | ---: |")
     for label, root in arms:
         hits = {True: [], False: []}
-        files = [p for p in find_results(root) if load_run(p).complete]
-        for path in files:
-            r = json.loads(path.read_text())  # the episode ends, which the report's Run does not keep
-            index = r["tasks"].index(task)
-            ends = np.asarray(r["rollouts"][-1]["episodes"][str(index)]["end"]) == "success"
+        runs = [r for r in collect(root).runs if r.complete and r.final_episodes]
+        for run in runs:
+            ends = np.asarray(run.final_episodes[run.tasks.index(task)][0]) == "success"
             for half in (True, False):
                 hits[half] += list(ends[near == half])
         cells = []
@@ -62,7 +59,7 @@ def main(task: str, arms: list[tuple[str, Path]]) -> None:
             k, n = int(np.sum(hits[half])), len(hits[half])
             lo, hi = wilson(k, n)
             cells.append(f"{k}/{n} = {k / n:.2f} [{lo:.2f}, {hi:.2f}]")
-        print(f"| {label} | {len(files)} | {cells[0]} | {cells[1]} |")
+        print(f"| {label} | {len(runs)} | {cells[0]} | {cells[1]} |")
 
 
 if __name__ == "__main__":
