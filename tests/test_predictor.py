@@ -170,3 +170,47 @@ def test_unet_decoder_reads_the_encoder_levels():
     with pytest.raises(ValueError, match="skip connections"):
         unet.decoder(code)
     assert sum(p.numel() for p in unet.parameters()) > sum(p.numel() for p in paper.parameters())
+
+
+def _fixed_dot(episodes: int, length: int, seed: int) -> Trajectories:
+    """The moving square with a still grey dot in a corner it never covers: what does not move in a scene."""
+    trajs = _moving_square(episodes, length, seed)
+    frames = trajs.frames.copy()
+    frames[:, 0:3, 61:64] = 128
+    return Trajectories(frames, trajs.actions, trajs.episode_ends, trajs.task)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_anchored_predictor_starts_halfway_to_the_first_frame_and_needs_it(name):
+    """Untrained, the anchored predictor copies a rollout's first frame (the copy baseline), and elsewhere draws
+    the input halfway back to the first frame: drift where nothing has learned to move shrinks from the start."""
+    pred = _build(name=name, anchor=True)
+    err = pred.open_loop_error(_moving_square(3, 6, seed=1), horizons=(1, 3))
+    assert err["mse@1"] == pytest.approx(err["copy_mse@1"], rel=0.05)
+    x = torch.rand(2, 3, 64, 64) * 2 - 1
+    a, t = torch.ones(2, dtype=torch.long), torch.zeros(2, dtype=torch.long)
+    with pytest.raises(ValueError, match="first frames"):
+        pred.step(x, a, t)
+    assert torch.allclose(pred.step(x, a, t, x), x, atol=0.05)  # encdec starts with a small change, unet none
+    assert torch.allclose(pred.step(x, a, t, -x), torch.zeros_like(x), atol=0.05)
+    with pytest.raises(ValueError, match="residual"):
+        _build(name=name, anchor=True, residual=False)
+
+
+def test_anchor_keeps_what_does_not_move_through_a_long_rollout():
+    """Where a rollout's input drifts, the anchored predictor draws the first frame's still pixels back; the
+    unanchored one carries the drift on. Both trained alike (chained runs, noisy inputs); the still dot is the judge."""
+    train = _fixed_dot(24, 12, seed=2)
+    held = _fixed_dot(6, 12, seed=3)
+    dot = (slice(0, 3), slice(61, 64))
+    errors = {}
+    for anchor in (False, True):
+        pred = _build(name="unet", anchor=anchor, lr=2e-3, rollout_steps=3, input_noise=0.1)
+        pred.fit(train, steps=150, batch_size=24)
+        first = to_tensor(held.first_frames(), CPU)
+        x = first + 0.3 * torch.randn(first.shape, generator=torch.Generator().manual_seed(0))  # a drifted input
+        tasks = torch.as_tensor(held.task)
+        for _ in range(10):
+            x = pred.step(x.clamp(-1, 1), torch.zeros(len(x), dtype=torch.long), tasks, first)
+        errors[anchor] = float((x - first)[:, :, dot[0], dot[1]].abs().mean())
+    assert errors[True] < 0.5 * errors[False], errors

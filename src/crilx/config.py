@@ -75,6 +75,7 @@ class BudgetSchema:
     gan_task_bias_modes: int = 1
     predictor_width: int = 64
     predictor_rollout_steps: int = 1
+    predictor_anchor: bool = False
     imagine_end: str = "argmax"
     scale: float = 1.0
     replay_steps_per: str = "stage"
@@ -223,6 +224,7 @@ class EncDecSchema(FitSchema):
     lr: float = MISSING
     input_noise: float = 0.0
     rollout_steps: int = 1
+    anchor: bool = False
 
 
 @dataclass

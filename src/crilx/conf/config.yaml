@@ -62,6 +62,8 @@ budget:
   predictor_width: 64
   predictor_rollout_steps: 1  # the predictor learns from runs of this many chained transitions, its predictions
                               # fed back (crilx.models.predictor); 1: single transitions, the paper's
+  predictor_anchor: false  # the predictor also reads each episode's first frame and blends it back in where nothing
+                           # moves (crilx.models.predictor); false: the paper's
   imagine_end: argmax   # where cril's imagined trajectories end: argmax (the paper's: the first frame the policy
                         # says stop on, else the cap), peak (else where p(stop) peaks, labelled stop) or
                         # peak_move (ends there too, stop only where said; crilx.replay.cril)

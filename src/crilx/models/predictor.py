@@ -21,6 +21,17 @@ A third, off by default (`rollout_steps` K): training on runs of K chained trans
 each prediction fed back as the next input and the loss averaged over the K predicted frames, so that the
 loss sees the error that compounds in a rollout, not only the one-step error.
 
+A fourth, off by default (`anchor`): the first frame of the episode is an input beside the current one, and
+the decoder also draws a mask that blends the first frame back in where nothing has moved: next = (1 - m) *
+(current + change) + m * first. In the scene only the arm and the object move; the table, the walls and the goal
+marker are where the first frame shows them for the whole episode. A residual predictor keeps them only as long
+as its changes there stay zero, and in a rollout its small errors there are fed back and pile up: the reach
+replay lost the goal marker within about 30 imagined frames (`experiments/replay/README.md`). With the mask the
+static part of every imagined frame can be the first frame's own pixels however long the rollout, the idea of
+the background masks of Finn et al. (2016)'s video predictors. The mask starts near zero (the untrained predictor
+still nearly copies its input), and learns where the first frame is right: where the arm has just uncovered the
+table, and where chained predictions (`rollout_steps` > 1) have drifted.
+
 Registered beside it, `unet`: the same encoder and decoder with skip connections (U-Net), each decoder level
 also reading the encoder's features at its resolution. Through the 64-d code alone the decoder must redraw the
 arm's outline from a summary of the whole frame, and at a move's shift of a third of a pixel the arm smears
@@ -61,10 +72,15 @@ class _Transitions:
     dst: torch.Tensor
     actions: torch.Tensor
     tasks: torch.Tensor
+    first: torch.Tensor  # per transition, the index of its episode's first frame (an anchored predictor's input)
+
+
+ANCHOR_MASK_BIAS = 0.0  # the anchor mask starts at 0.5 (module docstring)
 
 
 class EncoderDecoder(nn.Module):
-    """forward: frames (B, 3, 64, 64) in [-1, 1], actions (B,), tasks (B,) -> next frames (B, 3, 64, 64) in [-1, 1]."""
+    """forward: frames (B, 3, 64, 64) in [-1, 1], actions (B,), tasks (B,), and with `anchor` the episodes' first
+    frames (B, 3, 64, 64) -> next frames (B, 3, 64, 64) in [-1, 1]."""
 
     def __init__(
         self,
@@ -76,30 +92,48 @@ class EncoderDecoder(nn.Module):
         norm: str = "batch",
         residual: bool = True,
         skips: bool = False,
+        anchor: bool = False,
     ) -> None:
         super().__init__()
+        if anchor and not residual:
+            raise ValueError("the predictor's anchor blends the first frame into a change of the current one: "
+                             "it needs residual=true")
         self.num_tasks, self.num_actions, self.residual, self.skips = num_tasks, num_actions, residual, skips
-        conv = DCGANEncoder(3, base, norm=norm)
+        self.anchor = anchor
+        conv = DCGANEncoder(6 if anchor else 3, base, norm=norm)
         self.encoder = nn.Sequential(conv, nn.Conv2d(conv.out_channels, code_dim, 4, 1, 0), nn.Flatten())
         self.embed = nn.Sequential(
             nn.Linear(num_tasks + num_actions, embed_dim), nn.ReLU(True), nn.Linear(embed_dim, embed_dim)
         )
-        self.decoder = DCGANDecoder(code_dim + embed_dim, base, norm=norm, out_activation=not residual,
+        self.decoder = DCGANDecoder(code_dim + embed_dim, base, out_channels=4 if anchor else 3, norm=norm,
+                                    out_activation=not residual,
                                     skip_channels=conv.level_channels[::-1] if skips else None)
         if residual:  # start as the identity: a near-zero change (none with skips, whose inputs are larger)
             last = self.decoder.net[-1]
             with torch.no_grad():
                 last.weight.mul_(0.0 if skips else 0.01)
                 last.bias.zero_()
+                if anchor:
+                    last.bias[3] = ANCHOR_MASK_BIAS
 
-    def forward(self, frames: torch.Tensor, actions: torch.Tensor, tasks: torch.Tensor) -> torch.Tensor:
+    def forward(
+        self, frames: torch.Tensor, actions: torch.Tensor, tasks: torch.Tensor, first: torch.Tensor | None = None,
+    ) -> torch.Tensor:
         cond = torch.cat([one_hot(tasks, self.num_tasks), one_hot(actions, self.num_actions)], 1)
+        seen = frames
+        if self.anchor:
+            if first is None:
+                raise ValueError("an anchored predictor needs the episodes' first frames")
+            seen = torch.cat([frames, first], 1)
         if self.skips:
             conv, to_code, flat = self.encoder
-            levels = conv.levels(frames)  # 32x32 ... 4x4
+            levels = conv.levels(seen)  # 32x32 ... 4x4
             out = self.decoder(torch.cat([flat(to_code(levels[-1])), self.embed(cond)], 1), levels[::-1])
         else:
-            out = self.decoder(torch.cat([self.encoder(frames), self.embed(cond)], 1))
+            out = self.decoder(torch.cat([self.encoder(seen), self.embed(cond)], 1))
+        if self.anchor:
+            mask = torch.sigmoid(out[:, 3:])
+            return ((1 - mask) * (frames + out[:, :3]) + mask * first).clamp(-1.0, 1.0)
         return (frames + out).clamp(-1.0, 1.0) if self.residual else out
 
 
@@ -117,6 +151,7 @@ class EncDecPredictor(Checkpointed):
         lr: float = 2e-4, betas: Sequence[float] = (0.9, 0.999),  # optimiser
         input_noise: float = 0.0,  # std of Gaussian noise on training inputs (module docstring)
         rollout_steps: int = 1,  # predictions chained per training sequence (module docstring)
+        anchor: bool = False,  # the first frame blended back in where nothing moves (module docstring)
         eval_batch: int = 256,  # open-loop rollouts
         snapshot_every: int = 100, log_every: int = 50,  # the fit loop's: guard snapshots, log records
     ) -> None:
@@ -128,7 +163,8 @@ class EncDecPredictor(Checkpointed):
             raise ValueError(f"predictor rollout_steps must be at least 1, got {rollout_steps}")
         self.rollout_steps = int(rollout_steps)
         self.net = seeded(
-            seed, lambda: EncoderDecoder(num_tasks, num_actions, base_channels, code_dim, embed_dim, norm, residual, self.skips)
+            seed, lambda: EncoderDecoder(num_tasks, num_actions, base_channels, code_dim, embed_dim, norm, residual, self.skips,
+                                         bool(anchor))
         ).to(self.device)
         self.opt = torch.optim.Adam(self.net.parameters(), lr=lr, betas=(float(betas[0]), float(betas[1])))
         self.rng = make_generator(self.device, seed)
@@ -157,6 +193,7 @@ class EncDecPredictor(Checkpointed):
             torch.as_tensor(dst, dtype=torch.long, device=self.device),
             torch.as_tensor(actions, dtype=torch.long, device=self.device),
             torch.as_tensor(trajs.frame_task()[src], dtype=torch.long, device=self.device),
+            torch.as_tensor(np.repeat(trajs.episode_starts, trajs.lengths)[src], dtype=torch.long, device=self.device),
         )
         starts = self._sequence_starts(np.r_[src[1:] == dst[:-1], False])
         self.net.train()
@@ -196,20 +233,24 @@ class EncDecPredictor(Checkpointed):
         if self.input_noise > 0:
             seen = x + self.input_noise * torch.randn(x.shape, generator=self.rng, device=self.device)
         targets = [uint8_to_float(data.frames[data.dst[idx + i]]) for i in range(k)]
+        first = uint8_to_float(data.frames[data.first[idx]]) if self.net.anchor else None
         loss = x.new_zeros(())
         for i, y in enumerate(targets):
-            seen = self.net(seen, data.actions[idx + i], data.tasks[idx + i])
+            seen = self.net(seen, data.actions[idx + i], data.tasks[idx + i], first)
             loss = loss + (seen - y).pow(2).mean() / k
         if not self.loop.update(loss, self.opt):
             return None
         return {"mse": loss.detach(), "copy_mse": (x - targets[0]).pow(2).mean()}
 
     # -- use ---------------------------------------------------------------------
-    def step(self, frames: torch.Tensor, actions: torch.Tensor, task_ids: torch.Tensor) -> torch.Tensor:
-        """frames (B, 3, 64, 64) float in [-1, 1] on the device, actions (B,), task_ids (B,) -> (B, 3, 64, 64)."""
+    def step(self, frames: torch.Tensor, actions: torch.Tensor, task_ids: torch.Tensor,
+             first: torch.Tensor | None = None) -> torch.Tensor:
+        """frames (B, 3, 64, 64) float in [-1, 1] on the device, actions (B,), task_ids (B,), the episodes' first
+        frames like `frames` (read by an anchored predictor only) -> (B, 3, 64, 64)."""
         self.net.eval()
         with torch.inference_mode():
-            return self.net(frames.to(self.device), actions.to(self.device), task_ids.to(self.device))
+            return self.net(frames.to(self.device), actions.to(self.device), task_ids.to(self.device),
+                            None if first is None else first.to(self.device))
 
     def open_loop_error(self, trajs: Trajectories, horizons: Sequence[int] = (1, 5, 20)) -> dict:
         """Roll each episode out from its first frame with its true actions, feeding predictions back.
@@ -246,7 +287,7 @@ class EncDecPredictor(Checkpointed):
             # episodes already past their end keep stepping with a clipped index; their errors are not counted
             prev = np.minimum(starts + t - 1, starts + lengths - 1)
             actions = torch.as_tensor(trajs.executed[prev], dtype=torch.long, device=self.device)
-            frames = self.step(frames, actions, tasks)
+            frames = self.step(frames, actions, tasks, first)
             if t in sums:
                 alive = torch.as_tensor(lengths > t, device=self.device)
                 real = to_tensor(trajs.frames[np.minimum(starts + t, starts + lengths - 1)], self.device)

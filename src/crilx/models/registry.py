@@ -86,8 +86,10 @@ class NextFramePredictor(Kept, Protocol):
         them, the episode's task); a predictor trained on multi-step rollouts chains them within an episode."""
         ...
 
-    def step(self, frames: torch.Tensor, actions: torch.Tensor, task_ids: torch.Tensor) -> torch.Tensor:
-        """frames (B, 3, 64, 64) float in [-1, 1] -> next frames, same shape and range."""
+    def step(self, frames: torch.Tensor, actions: torch.Tensor, task_ids: torch.Tensor,
+             first: torch.Tensor | None = None) -> torch.Tensor:
+        """frames (B, 3, 64, 64) float in [-1, 1] -> next frames, same shape and range; `first` (like `frames`):
+        each episode's first frame, which a predictor may anchor what does not move to."""
         ...
 
     def open_loop_error(self, trajs: Trajectories, horizons: tuple[int, ...] = (1, 5, 20)) -> dict: ...

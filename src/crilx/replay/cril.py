@@ -81,6 +81,7 @@ def imagine(
     policy.eval()
     n = len(first)
     x = to_tensor(first, device)
+    x0 = x
     tasks = torch.full((n,), task, dtype=torch.long, device=device)
     frames = torch.zeros((cap, n, 64, 64, 3), dtype=torch.uint8, device=device)
     actions = torch.zeros((cap, n), dtype=torch.long, device=device)
@@ -98,7 +99,7 @@ def imagine(
         alive &= ~said_stop[t]
         if not alive.any() or t == cap - 1:
             break
-        x = predictor.step(x, actions[t], tasks)
+        x = predictor.step(x, actions[t], tasks, x0)
     policy.train(was)
     f, a = frames.cpu().numpy(), actions.cpu().numpy()
     ln, stops = IMAGINATION_ENDS[end](p_stop.cpu().numpy(), said_stop.cpu().numpy(), min_length)

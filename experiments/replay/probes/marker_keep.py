@@ -1,0 +1,88 @@
+"""Does the next-frame predictor keep what does not move? Open-loop rollouts of held-out reach episodes under their
+real moves, from their real first frames, with the quick preset's goal marker: how many marker-green pixels the
+predicted frame still has h moves in (the real frames keep the marker in every frame), the error on the rest, and
+how far the red arm has travelled (predicted against real), for predictor settings side by side.
+
+    python experiments/replay/probes/marker_keep.py [TASK] [STEPS] [SEEDS]
+
+Each arm is the quick preset's predictor (unet, width 32, rollout_steps 4, lr 2e-4, batch 32, STEPS updates:
+default 200, the preset's) trained on the task's 20 training demonstrations, evaluated on its 5 held-out ones,
+seeds 0..SEEDS-1 (default 3). `mse` is per pixel and channel on [0, 1] images against the real frame h moves in.
+"""
+import sys
+import time
+
+import numpy as np
+import torch
+
+from crilx.config import compose_config
+from crilx.data.store import DemoStore
+from crilx.frames import float_to_uint8, to_tensor
+from crilx.machine import describe
+from crilx.models.registry import PREDICTORS
+from crilx.sim.render import MARKER_RGB
+from crilx.sources import spec_for_task
+
+torch.set_num_threads(1)
+task = sys.argv[1] if len(sys.argv) > 1 else "reach-v3"
+steps = int(sys.argv[2]) if len(sys.argv) > 2 else 200
+seeds = int(sys.argv[3]) if len(sys.argv) > 3 else 3
+HORIZONS = (1, 5, 10, 20, 40)
+ARMS = {  # label: predictor settings beside the quick preset's
+    "unet": {},
+    "unet + input noise 0.1": {"input_noise": 0.1},
+    "unet + anchor": {"anchor": True},
+    "unet + anchor + input noise 0.1": {"anchor": True, "input_noise": 0.1},
+}
+YS, XS = np.mgrid[:64, :64]
+
+
+def marker(frames: np.ndarray) -> np.ndarray:
+    """(T, 64, 64, 3) uint8 -> marker-green pixels a frame (T,), within 40 of the marker's colour per channel."""
+    return (np.abs(frames.astype(np.int16) - np.asarray(MARKER_RGB)).max(-1) < 40).sum((1, 2))
+
+
+def arm(frames: np.ndarray) -> np.ndarray:
+    """(T, 64, 64, 3) uint8 -> red-arm centroid (T, 2) in pixels."""
+    f = frames.astype(np.int16)
+    m = (f[..., 0] > 120) & (f[..., 1] < 70) & (f[..., 2] < 70)
+    n = np.maximum(m.sum((1, 2)), 1)[:, None]
+    return np.stack([(YS * m).sum((1, 2)), (XS * m).sum((1, 2))], 1) / n
+
+
+cfg = compose_config(["preset=quick"])
+demos = DemoStore(cfg.data.root).load(spec_for_task(task, cfg))
+train = demos.select(np.arange(20))
+held = [demos.episode(i) for i in range(20, 25)]
+print(f"{task}, {steps} predictor updates, seeds 0-{seeds - 1}, CPU: {describe()['cpu']}")
+real_px = np.concatenate([marker(f) for f, _ in held])
+print(f"real frames: marker pixels a frame {real_px.mean():.1f} (min {real_px.min()})\n")
+print("| predictor | " + " | ".join(f"@{h}: marker px / mse / travel pred:real" for h in HORIZONS) + " | fit s |")
+print("| --- |" + " ---: |" * (len(HORIZONS) + 1))
+for label, extra in ARMS.items():
+    rows: dict[int, list] = {h: [] for h in HORIZONS}
+    fit_s = 0.0
+    for seed in range(seeds):
+        p = PREDICTORS.build("unet", num_tasks=1, device="cpu", seed=seed, num_actions=7, base_channels=32,
+                             code_dim=64, embed_dim=64, residual=True, lr=2e-4, rollout_steps=4, **extra)
+        t0 = time.time()
+        p.fit(train, steps, 32)
+        fit_s += time.time() - t0
+        for f, a in held:
+            T = min(len(f), max(HORIZONS) + 1)
+            first = to_tensor(f[:1], "cpu")
+            x, pred = first, [f[0]]
+            for t in range(T - 1):
+                x = p.step(x, torch.as_tensor(a[t : t + 1]), torch.zeros(1, dtype=torch.long), first)
+                pred.append(float_to_uint8(x)[0].numpy())
+            pred_a = np.stack(pred)
+            mp, cp, cr = marker(pred_a), arm(pred_a), arm(f[:T])
+            for h in HORIZONS:
+                if h < T:
+                    mse = float((((pred_a[h].astype(np.float64) - f[h]) / 255) ** 2).mean())
+                    rows[h].append((mp[h], mse, np.linalg.norm(cp[h] - cp[0]), np.linalg.norm(cr[h] - cr[0])))
+    cells = []
+    for h in HORIZONS:
+        r = np.array(rows[h])
+        cells.append(f"{r[:, 0].mean():.1f} / {r[:, 1].mean():.4f} / {r[:, 2].mean():.1f}:{r[:, 3].mean():.1f}")
+    print(f"| {label} | " + " | ".join(cells) + f" | {fit_s / seeds:.0f} |", flush=True)
