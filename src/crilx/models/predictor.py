@@ -28,9 +28,13 @@ marker are where the first frame shows them for the whole episode. A residual pr
 as its changes there stay zero, and in a rollout its small errors there are fed back and pile up: the reach
 replay lost the goal marker within about 30 imagined frames (`experiments/replay/README.md`). With the mask the
 static part of every imagined frame can be the first frame's own pixels however long the rollout, the idea of
-the background masks of Finn et al. (2016)'s video predictors. The mask starts near zero (the untrained predictor
-still nearly copies its input), and learns where the first frame is right: where the arm has just uncovered the
-table, and where chained predictions (`rollout_steps` > 1) have drifted.
+the background masks of Finn et al. (2016)'s video predictors. The mask starts at one half: where nothing has
+learned to move, an input's drift halves with every step, and a rollout from the first frame starts as its copy.
+Where the arm moves it must learn m = 0. On teacher-forced inputs, which equal the first frame wherever nothing
+moved, the mask has little to learn from; with `input_noise` the input is wrong and the first frame right on
+every still pixel, and it learns to take the first frame there. Measured (`experiments/replay/README.md`, section
+11): with noise 0.1 it keeps about half of reach's marker through 40 imagined moves where the plain U-Net keeps
+none, and cril's success does not rise with it.
 
 Registered beside it, `unet`: the same encoder and decoder with skip connections (U-Net), each decoder level
 also reading the encoder's features at its resolution. Through the 64-d code alone the decoder must redraw the
