@@ -79,8 +79,6 @@ class _Transitions:
     first: torch.Tensor  # per transition, the index of its episode's first frame (an anchored predictor's input)
 
 
-ANCHOR_MASK_BIAS = 0.0  # the anchor mask starts at 0.5 (module docstring)
-
 
 class EncoderDecoder(nn.Module):
     """forward: frames (B, 3, 64, 64) in [-1, 1], actions (B,), tasks (B,), and with `anchor` the episodes' first
@@ -116,9 +114,7 @@ class EncoderDecoder(nn.Module):
             last = self.decoder.net[-1]
             with torch.no_grad():
                 last.weight.mul_(0.0 if skips else 0.01)
-                last.bias.zero_()
-                if anchor:
-                    last.bias[3] = ANCHOR_MASK_BIAS
+                last.bias.zero_()  # with `anchor`, a zero mask logit: the mask starts at one half (module docstring)
 
     def forward(
         self, frames: torch.Tensor, actions: torch.Tensor, tasks: torch.Tensor, first: torch.Tensor | None = None,
