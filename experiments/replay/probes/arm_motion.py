@@ -14,34 +14,16 @@ import time
 
 import numpy as np
 import torch
+from rollout import arm, open_loop, quick_split
 
-from crilx.config import compose_config
-from crilx.data.store import DemoStore
-from crilx.frames import float_to_uint8, to_tensor
 from crilx.models.registry import PREDICTORS
-from crilx.sources import spec_for_task
 
 torch.set_num_threads(1)
 steps = [int(s) for s in sys.argv[1].split(",")]
 task = sys.argv[2] if len(sys.argv) > 2 else "button-press-v3"
 name = sys.argv[3] if len(sys.argv) > 3 else "encdec"
 HORIZONS = (1, 5, 10, 20, 40)
-YS, XS = np.mgrid[:64, :64]
-
-
-def arm(frames: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(T, 64, 64, 3) uint8 -> red-arm centroid (T, 2) in pixels and red pixel count (T,)."""
-    f = frames.astype(np.int16)
-    m = (f[..., 0] > 120) & (f[..., 1] < 70) & (f[..., 2] < 70)
-    n = m.sum((1, 2))
-    c = np.stack([(YS * m).sum((1, 2)), (XS * m).sum((1, 2))], 1) / np.maximum(n, 1)[:, None]
-    return c, n
-
-
-cfg = compose_config(["preset=quick"])
-demos = DemoStore(cfg.data.root).load(spec_for_task(task, cfg))
-train = demos.select(np.arange(20))
-held = [demos.episode(i) for i in range(20, 25)]
+train, held = quick_split(task)
 shift = np.concatenate([np.linalg.norm(np.diff(arm(train.episode(i)[0])[0], axis=0), axis=1) for i in range(20)])
 print(f"{task}: real arm centroid shift per move, median {np.median(shift):.2f} px (mean {shift.mean():.2f})")
 
@@ -54,14 +36,9 @@ for s in steps:
     done = s
     rows = {h: [] for h in HORIZONS}
     for f, a in held:
-        T = min(len(f), max(HORIZONS) + 1)
-        x = to_tensor(f[:1], "cpu")
-        pred = [f[0]]
-        with torch.inference_mode():
-            for t in range(T - 1):
-                x = p.step(x, torch.as_tensor(a[t : t + 1]), torch.zeros(1, dtype=torch.long))
-                pred.append(float_to_uint8(x)[0].numpy())
-        cp, npx = arm(np.stack(pred))
+        pred = open_loop(p, f, a, max(HORIZONS))
+        T = len(pred)
+        cp, npx = arm(pred)
         cr, nr = arm(f[:T])
         for h in HORIZONS:
             if h < T:

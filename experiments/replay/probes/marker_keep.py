@@ -14,14 +14,11 @@ import time
 
 import numpy as np
 import torch
+from rollout import arm, open_loop, quick_split
 
-from crilx.config import compose_config
-from crilx.data.store import DemoStore
-from crilx.frames import float_to_uint8, to_tensor
 from crilx.machine import describe
 from crilx.models.registry import PREDICTORS
 from crilx.sim.render import MARKER_RGB
-from crilx.sources import spec_for_task
 
 torch.set_num_threads(1)
 task = sys.argv[1] if len(sys.argv) > 1 else "reach-v3"
@@ -34,7 +31,6 @@ ARMS = {  # label: predictor settings beside the quick preset's
     "unet + anchor": {"anchor": True},
     "unet + anchor + input noise 0.1": {"anchor": True, "input_noise": 0.1},
 }
-YS, XS = np.mgrid[:64, :64]
 
 
 def marker(frames: np.ndarray) -> np.ndarray:
@@ -42,18 +38,7 @@ def marker(frames: np.ndarray) -> np.ndarray:
     return (np.abs(frames.astype(np.int16) - np.asarray(MARKER_RGB)).max(-1) < 40).sum((1, 2))
 
 
-def arm(frames: np.ndarray) -> np.ndarray:
-    """(T, 64, 64, 3) uint8 -> red-arm centroid (T, 2) in pixels."""
-    f = frames.astype(np.int16)
-    m = (f[..., 0] > 120) & (f[..., 1] < 70) & (f[..., 2] < 70)
-    n = np.maximum(m.sum((1, 2)), 1)[:, None]
-    return np.stack([(YS * m).sum((1, 2)), (XS * m).sum((1, 2))], 1) / n
-
-
-cfg = compose_config(["preset=quick"])
-demos = DemoStore(cfg.data.root).load(spec_for_task(task, cfg))
-train = demos.select(np.arange(20))
-held = [demos.episode(i) for i in range(20, 25)]
+train, held = quick_split(task)
 print(f"{task}, {steps} predictor updates, seeds 0-{seeds - 1}, CPU: {describe()['cpu']}")
 real_px = np.concatenate([marker(f) for f, _ in held])
 print(f"real frames: marker pixels a frame {real_px.mean():.1f} (min {real_px.min()})\n")
@@ -69,14 +54,9 @@ for label, extra in ARMS.items():
         p.fit(train, steps, 32)
         fit_s += time.time() - t0
         for f, a in held:
-            T = min(len(f), max(HORIZONS) + 1)
-            first = to_tensor(f[:1], "cpu")
-            x, pred = first, [f[0]]
-            for t in range(T - 1):
-                x = p.step(x, torch.as_tensor(a[t : t + 1]), torch.zeros(1, dtype=torch.long), first)
-                pred.append(float_to_uint8(x)[0].numpy())
-            pred_a = np.stack(pred)
-            mp, cp, cr = marker(pred_a), arm(pred_a), arm(f[:T])
+            pred_a = open_loop(p, f, a, max(HORIZONS))
+            T = len(pred_a)
+            mp, cp, cr = marker(pred_a), arm(pred_a)[0], arm(f[:T])[0]
             for h in HORIZONS:
                 if h < T:
                     mse = float((((pred_a[h].astype(np.float64) - f[h]) / 255) ** 2).mean())

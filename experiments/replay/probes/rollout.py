@@ -1,0 +1,43 @@
+"""What the predictor probes share: one task's quick-preset demonstrations split as a run splits them, an open-loop
+rollout of a held-out episode under its real moves, and the red arm read from frames, so that every probe measures
+the arm and rolls out the same way."""
+import numpy as np
+import torch
+
+from crilx.config import compose_config
+from crilx.data.store import DemoStore
+from crilx.frames import float_to_uint8, to_tensor
+from crilx.sources import spec_for_task
+
+YS, XS = np.mgrid[:64, :64]
+
+
+def quick_split(task: str, n_train: int = 20, n_held: int = 5):
+    """The task's demonstrations under the quick preset's spec: (training Demos, [held-out (frames, actions)])."""
+    cfg = compose_config(["preset=quick"])
+    demos = DemoStore(cfg.data.root).load(spec_for_task(task, cfg))
+    return demos.select(np.arange(n_train)), [demos.episode(i) for i in range(n_train, n_train + n_held)]
+
+
+def arm(frames: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(T, 64, 64, 3) uint8 -> red-arm centroid (T, 2) in pixels and arm-red pixel count (T,)."""
+    f = frames.astype(np.int16)
+    m = (f[..., 0] > 120) & (f[..., 1] < 70) & (f[..., 2] < 70)
+    n = m.sum((1, 2))
+    c = np.stack([(YS * m).sum((1, 2)), (XS * m).sum((1, 2))], 1) / np.maximum(n, 1)[:, None]
+    return c, n
+
+
+def open_loop(predictor, frames: np.ndarray, actions: np.ndarray, moves: int) -> np.ndarray:
+    """Frames (T, 64, 64, 3) uint8 and their actions -> the predictor's frames from frames[0] under the real moves,
+    (min(T, moves + 1), 64, 64, 3) uint8, each prediction fed back; the first frame is passed to every step (an
+    anchored predictor reads it, the others ignore it)."""
+    T = min(len(frames), moves + 1)
+    first = to_tensor(frames[:1], "cpu")
+    x, out = first, [frames[0]]
+    task = torch.zeros(1, dtype=torch.long)
+    with torch.inference_mode():
+        for t in range(T - 1):
+            x = predictor.step(x, torch.as_tensor(actions[t : t + 1]), task, first)
+            out.append(float_to_uint8(x)[0].numpy())
+    return np.stack(out)
