@@ -8,6 +8,7 @@ import torch
 
 from crilx.frames import to_tensor
 from crilx.models import PREDICTORS
+from crilx.models.predictor import motion_weighted_mse
 from crilx.trajectories import Trajectories
 
 torch.set_num_threads(1)
@@ -214,3 +215,55 @@ def test_anchor_keeps_what_does_not_move_through_a_long_rollout():
             x = pred.step(x.clamp(-1, 1), torch.zeros(len(x), dtype=torch.long), tasks, first)
         errors[anchor] = float((x - first)[:, :, dot[0], dot[1]].abs().mean())
     assert errors[True] < 0.5 * errors[False], errors
+
+
+def test_motion_weighted_mse_weighs_the_pixels_that_move():
+    prev = torch.zeros(1, 3, 4, 4)
+    target = prev.clone()
+    target[0, :, 0, 0] = 1.0  # one of 16 pixels moves
+    on_moved, on_still = target.clone(), target.clone()
+    on_moved[0, :, 0, 0] += 0.5
+    on_still[0, :, 3, 3] += 0.5
+    assert motion_weighted_mse(on_moved, target, prev, 0.0) == pytest.approx((on_moved - target).pow(2).mean())
+    assert motion_weighted_mse(on_moved, target, prev, 9.0) == pytest.approx(0.25 * 10 / (15 + 10))
+    assert motion_weighted_mse(on_still, target, prev, 9.0) == pytest.approx(0.25 / (15 + 10))
+    with pytest.raises(ValueError, match="motion_weight must be 0 or more"):
+        _build(motion_weight=-1.0)
+
+
+def _moving_dot(episodes: int, length: int, seed: int) -> Trajectories:
+    """A 4x4 white dot moving 2 pixels a move over a fixed textured background: the few pixels that move are
+    what a plain MSE can all but ignore."""
+    background = np.random.default_rng(0).integers(40, 200, (64, 64, 3)).astype(np.uint8)
+    rng = np.random.default_rng(seed)
+    moves = {1: (2, 0), 2: (-2, 0), 3: (0, 2), 4: (0, -2)}
+    eps = []
+    for _ in range(episodes):
+        x, y = rng.integers(8, 52, 2)
+        frames, actions = [], []
+        for _ in range(length):
+            a = int(rng.integers(1, 5))
+            f = background.copy()
+            f[y : y + 4, x : x + 4] = 255
+            frames.append(f)
+            actions.append(a)
+            x, y = int(np.clip(x + moves[a][0], 0, 60)), int(np.clip(y + moves[a][1], 0, 60))
+        eps.append((np.stack(frames), np.asarray(actions)))
+    return Trajectories.from_episodes(eps, [0] * episodes)
+
+
+def test_motion_weight_learns_the_motion_that_a_plain_mse_copies_away():
+    """Same data, seed and updates: the plain MSE ends near copying on the dot's pixels, the weighted one draws
+    the move (one-step error on the moving pixels of held-out transitions)."""
+    train, held = _moving_dot(24, 12, seed=2), _moving_dot(6, 12, seed=3)
+    src, dst, actions = held.transitions()
+    x, y = to_tensor(held.frames[src], CPU), to_tensor(held.frames[dst], CPU)
+    moved = (y - x).abs().amax(1) > 0.1
+    errors = {}
+    for weight in (0.0, 20.0):
+        pred = _build(lr=2e-3, motion_weight=weight)
+        pred.fit(train, steps=100, batch_size=16)
+        out = pred.step(x, torch.as_tensor(actions), torch.zeros(len(actions), dtype=torch.long))
+        errors[weight] = float((out - y).pow(2).mean(1)[moved].mean())
+    copy = float((x - y).pow(2).mean(1)[moved].mean())
+    assert errors[0.0] > 0.9 * copy and errors[20.0] < 0.9 * errors[0.0], (errors, copy)

@@ -225,6 +225,7 @@ class EncDecSchema(FitSchema):
     input_noise: float = 0.0
     rollout_steps: int = 1
     anchor: bool = False
+    motion_weight: float = 0.0
 
 
 @dataclass

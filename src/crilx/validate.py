@@ -96,6 +96,9 @@ def check_settings(cfg: DictConfig) -> None:
         if modes is not None and (modes < 1 or (modes > 1 and not bias)):
             raise ConfigError(f"{key}_modes={modes} is invalid; allowed: 1, or K > 1 with {key}=true "
                               "(K bias images a task)")
+    for key in ("input_noise", "motion_weight"):
+        if (cfg.get("predictor") or {}).get(key) is not None:
+            _positive(cfg, f"predictor.{key}", allow_zero=True)
     tau = cfg.eval.get("stop_threshold")
     if tau is not None and not 0.0 < tau <= 1.0:
         raise ConfigError(f"eval.stop_threshold={tau} is invalid; allowed: a probability in (0, 1], or null (argmax)")

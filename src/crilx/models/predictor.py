@@ -36,6 +36,13 @@ every still pixel, and it learns to take the first frame there. Measured (`exper
 11): with noise 0.1 it keeps about half of reach's marker through 40 imagined moves where the plain U-Net keeps
 none, and cril's success does not rise with it.
 
+A fifth, off by default (`motion_weight` w): the squared error of every pixel that moves between the real input
+frame and its target (by more than `MOVED` in some channel) counts 1 + w times, the loss a weighted mean. In the
+scene only the arm moves, about 110 of 4,096 pixels a move (`experiments/replay/probes/arm_motion.py`), so under a
+plain mean the cheapest prediction is the input itself, and at the quick budget the imagined arm lags the real
+one (8.5 px travelled after 40-79 moves where the real arm travelled 14.1, `probes/label_agreement.py`), while
+the policy that labels the replay reads the arm's place to choose its move.
+
 Registered beside it, `unet`: the same encoder and decoder with skip connections (U-Net), each decoder level
 also reading the encoder's features at its resolution. Through the 64-d code alone the decoder must redraw the
 arm's outline from a summary of the whole frame, and at a move's shift of a third of a pixel the arm smears
@@ -64,6 +71,20 @@ from crilx.train.fit_loop import FitLoop
 from crilx.train.guard import DivergenceGuard
 from crilx.train.state import Checkpointed
 from crilx.trajectories import Trajectories
+
+MOVED = 0.1  # on [-1, 1] pixels, about 13 of 255: above the renderer's noise, below any edge of the arm
+
+
+def motion_weighted_mse(pred: torch.Tensor, target: torch.Tensor, previous: torch.Tensor, weight: float) -> torch.Tensor:
+    """Mean squared error over (B, 3, H, W) frames where each pixel whose target differs from the real previous
+    frame by more than MOVED (in any channel) weighs 1 + weight; a weighted mean, so weight 0 is the plain MSE
+    and the loss keeps its scale whatever the share of moving pixels."""
+    se = (pred - target).pow(2)
+    if weight == 0:
+        return se.mean()
+    moved = ((target - previous).abs().amax(1, keepdim=True) > MOVED).to(se.dtype)
+    w = 1.0 + weight * moved
+    return (se * w).sum() / (w.sum() * se.shape[1])
 
 
 @dataclass(frozen=True)
@@ -152,6 +173,7 @@ class EncDecPredictor(Checkpointed):
         input_noise: float = 0.0,  # std of Gaussian noise on training inputs (module docstring)
         rollout_steps: int = 1,  # predictions chained per training sequence (module docstring)
         anchor: bool = False,  # the first frame blended back in where nothing moves (module docstring)
+        motion_weight: float = 0.0,  # extra weight on the pixels that move (module docstring)
         eval_batch: int = 256,  # open-loop rollouts
         snapshot_every: int = 100, log_every: int = 50,  # the fit loop's: guard snapshots, log records
     ) -> None:
@@ -162,6 +184,9 @@ class EncDecPredictor(Checkpointed):
         if int(rollout_steps) < 1:
             raise ValueError(f"predictor rollout_steps must be at least 1, got {rollout_steps}")
         self.rollout_steps = int(rollout_steps)
+        if not float(motion_weight) >= 0:
+            raise ValueError(f"predictor motion_weight must be 0 or more, got {motion_weight}")
+        self.motion_weight = float(motion_weight)
         self.net = seeded(
             seed, lambda: EncoderDecoder(num_tasks, num_actions, base_channels, code_dim, embed_dim, norm, residual, self.skips,
                                          bool(anchor))
@@ -235,9 +260,9 @@ class EncDecPredictor(Checkpointed):
         targets = [uint8_to_float(data.frames[data.dst[idx + i]]) for i in range(k)]
         first = uint8_to_float(data.frames[data.first[idx]]) if self.net.anchor else None
         loss = x.new_zeros(())
-        for i, y in enumerate(targets):
+        for i, (before, y) in enumerate(zip([x, *targets], targets, strict=False)):
             seen = self.net(seen, data.actions[idx + i], data.tasks[idx + i], first)
-            loss = loss + (seen - y).pow(2).mean() / k
+            loss = loss + motion_weighted_mse(seen, y, before, self.motion_weight) / k
         if not self.loop.update(loss, self.opt):
             return None
         return {"mse": loss.detach(), "copy_mse": (x - targets[0]).pow(2).mean()}
