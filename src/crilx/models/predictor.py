@@ -39,9 +39,11 @@ none, and cril's success does not rise with it.
 A fifth, off by default (`motion_weight` w): the squared error of every pixel that moves between the real input
 frame and its target (by more than `MOVED` in some channel) counts 1 + w times, the loss a weighted mean. In the
 scene only the arm moves, about 110 of 4,096 pixels a move (`experiments/replay/probes/arm_motion.py`), so under a
-plain mean the cheapest prediction is the input itself, and at the quick budget the imagined arm lags the real
-one (8.5 px travelled after 40-79 moves where the real arm travelled 14.1, `probes/label_agreement.py`), while
-the policy that labels the replay reads the arm's place to choose its move.
+plain mean the error of a misplaced arm is a small share of the loss. At the quick budget the imagined arm does
+not follow the real one under the same moves (10-19 moves in, its centroid has travelled 1.5-9.6 px where the real
+one travelled 0.9, five seeds), and the policy that labels the replay, which reads the arm's place to choose its
+move, picks another move on 0.09-0.80 of those imagined frames than on their real twins
+(`experiments/replay/probes/label_agreement.py`, `experiments/replay/README.md` section 12).
 
 Registered beside it, `unet`: the same encoder and decoder with skip connections (U-Net), each decoder level
 also reading the encoder's features at its resolution. Through the 64-d code alone the decoder must redraw the
