@@ -8,7 +8,7 @@ import torch
 
 from crilx.frames import to_tensor
 from crilx.models import PREDICTORS
-from crilx.models.predictor import motion_weighted_mse
+from crilx.models.predictor import motion_weighted_mse, net_moves
 from crilx.trajectories import Trajectories
 
 torch.set_num_threads(1)
@@ -267,3 +267,53 @@ def test_motion_weight_learns_the_motion_that_a_plain_mse_copies_away():
         errors[weight] = float((out - y).pow(2).mean(1)[moved].mean())
     copy = float((x - y).pow(2).mean(1)[moved].mean())
     assert errors[0.0] > 0.9 * copy and errors[20.0] < 0.9 * errors[0.0], (errors, copy)
+
+
+def test_net_moves_sum_each_episodes_executed_moves_from_its_first_frame():
+    frames = np.zeros((5, 64, 64, 3), np.uint8)
+    trajs = Trajectories.from_episodes([(frames[:3], np.array([3, 3, 0])), (frames[:2], np.array([5, 2]))], [0, 1])
+    assert net_moves(trajs).tolist() == [[0, 1, 0], [0, 2, 0], [0, 2, 0], [0, 0, 1], [-1, 0, 1]]
+
+
+def _sliding_dot(episodes: int, length: int, seed: int) -> Trajectories:
+    """A dot that moves one pixel a move over a fixed background: where it is after t moves is its start plus
+    the net move, what a from_first predictor reads."""
+    background = np.random.default_rng(0).integers(40, 200, (64, 64, 3)).astype(np.uint8)
+    rng = np.random.default_rng(seed)
+    eps = []
+    for _ in range(episodes):
+        x, y = (int(v) for v in rng.integers(20, 40, 2))
+        frames, actions = [], []
+        for _ in range(length):
+            a = int(rng.choice([1, 3]))  # +x or +y
+            f = background.copy()
+            f[y : y + 6, x : x + 6] = 255
+            frames.append(f)
+            actions.append(a)
+            x, y = (x + 1, y) if a == 1 else (x, y + 1)
+        eps.append((np.stack(frames), np.asarray(actions)))
+    return Trajectories.from_episodes(eps, [0] * episodes)
+
+
+def test_from_first_predictor_draws_from_the_first_frame_and_the_net_move():
+    """It reads the first frame and the net move, not the current frame; and where a fed-back predictor's rollout
+    error grows with the horizon, its error at 12 moves stays at its error at 3 (both trained alike)."""
+    pred = _build(name="unet", from_first=True)
+    x, first = torch.rand(2, 3, 64, 64) * 2 - 1, torch.rand(2, 3, 64, 64) * 2 - 1
+    a, t, moved = torch.ones(2, dtype=torch.long), torch.zeros(2, dtype=torch.long), torch.ones(2, 3)
+    assert torch.equal(pred.step(x, a, t, first, moved), pred.step(-x, a, t, first, moved))  # the current frame is unread
+    assert torch.allclose(pred.step(x, a, t, first, moved), first.clamp(-1, 1))  # the untrained U-Net copies the first frame
+    with pytest.raises(ValueError, match="net moves"):
+        pred.step(x, a, t, first)
+    with pytest.raises(ValueError, match="anchor does not apply"):
+        _build(from_first=True, anchor=True)
+    train, held = _sliding_dot(32, 14, seed=2), _sliding_dot(8, 14, seed=3)
+    errors = {}
+    for from_first in (False, True):
+        p = _build(name="unet", from_first=from_first, lr=2e-3)
+        p.fit(train, steps=150, batch_size=16)
+        err = p.open_loop_error(held, horizons=(3, 12))
+        errors[from_first] = (err["mse@3"], err["mse@12"], err["copy_mse@12"])
+    fed, drawn = errors[False], errors[True]
+    assert fed[1] > 2 * fed[0] and drawn[1] < 1.5 * drawn[0], errors  # the fed-back error compounds, the drawn one not
+    assert drawn[1] < 0.6 * drawn[2] and drawn[1] < 0.8 * fed[1], errors  # it learned where the dot goes

@@ -23,7 +23,7 @@ class _ScriptedPolicy(torch.nn.Module):
 
 
 class _BrightenPredictor:
-    def step(self, frames, actions, task_ids, first=None):
+    def step(self, frames, actions, task_ids, first=None, moved=None):
         return (frames + 0.25).clamp(-1, 1)
 
 

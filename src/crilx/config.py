@@ -226,6 +226,7 @@ class EncDecSchema(FitSchema):
     rollout_steps: int = 1
     anchor: bool = False
     motion_weight: float = 0.0
+    from_first: bool = False
 
 
 @dataclass

@@ -7,6 +7,7 @@ import torch
 from crilx.config import compose_config
 from crilx.data.store import DemoStore
 from crilx.frames import float_to_uint8, to_tensor
+from crilx.sim.actions import MOVES
 from crilx.sources import spec_for_task
 
 YS, XS = np.mgrid[:64, :64]
@@ -30,14 +31,16 @@ def arm(frames: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def open_loop(predictor, frames: np.ndarray, actions: np.ndarray, moves: int) -> np.ndarray:
     """Frames (T, 64, 64, 3) uint8 and their actions -> the predictor's frames from frames[0] under the real moves,
-    (min(T, moves + 1), 64, 64, 3) uint8, each prediction fed back; the first frame is passed to every step (an
-    anchored predictor reads it, the others ignore it)."""
+    (min(T, moves + 1), 64, 64, 3) uint8, each prediction fed back; the first frame and the net move
+    are passed to every step (an anchored or from_first predictor reads them, the others ignore them)."""
     T = min(len(frames), moves + 1)
     first = to_tensor(frames[:1], "cpu")
     x, out = first, [frames[0]]
     task = torch.zeros(1, dtype=torch.long)
+    moved = torch.zeros(1, 3)
     with torch.inference_mode():
         for t in range(T - 1):
-            x = predictor.step(x, torch.as_tensor(actions[t : t + 1]), task, first)
+            moved = moved + torch.as_tensor(MOVES[actions[t : t + 1]], dtype=torch.float32)
+            x = predictor.step(x, torch.as_tensor(actions[t : t + 1]), task, first, moved)
             out.append(float_to_uint8(x)[0].numpy())
     return np.stack(out)

@@ -45,6 +45,16 @@ one travelled 0.9, five seeds), and the policy that labels the replay, which rea
 move, picks another move on 0.09-0.80 of those imagined frames than on their real twins
 (`experiments/replay/probes/label_agreement.py`, `experiments/replay/README.md` section 12).
 
+A sixth, off by default (`from_first`): every frame is drawn from the episode's first frame and the net move since
+it (the sum of the executed moves, one unit per move along x, y and z), never from the previous prediction. A
+discrete move shifts the gripper's target by a fixed step, so where the arm is follows from the net move; a
+predictor fed its own frames carries each frame's small misplacement of the arm into the next, and after 20-40
+moves the imagined arm is 1-6 px from the real one, where reach's last legs are decided against a 2-3 px goal
+(`experiments/replay/README.md`, section 12). Drawn from the first frame, a frame's error does not reach the next
+one. What the net move does not say (a drawer left open when the arm has come back) the first frame cannot show;
+on the quick tasks the arm's path makes it nearly so. The current frame is not read, so `input_noise` and
+`anchor` do not apply.
+
 Registered beside it, `unet`: the same encoder and decoder with skip connections (U-Net), each decoder level
 also reading the encoder's features at its resolution. Through the 64-d code alone the decoder must redraw the
 arm's outline from a summary of the whole frame, and at a move's shift of a third of a pixel the arm smears
@@ -69,11 +79,13 @@ from torch import nn
 from crilx.frames import frames_to_device, to_tensor, uint8_to_float
 from crilx.models.dcgan import DCGANDecoder, DCGANEncoder, make_generator, num_bytes, one_hot, seeded
 from crilx.models.registry import PREDICTORS, LogFn
+from crilx.sim.actions import MOVES
 from crilx.train.fit_loop import FitLoop
 from crilx.train.guard import DivergenceGuard
 from crilx.train.state import Checkpointed
 from crilx.trajectories import Trajectories
 
+MOVE_SCALE = 16.0  # net moves enter the embedding divided by this: a quick episode's legs are 10-25 moves
 MOVED = 0.1  # on [-1, 1] pixels, about 13 of 255: above the renderer's noise, below any edge of the arm
 
 
@@ -100,6 +112,16 @@ class _Transitions:
     actions: torch.Tensor
     tasks: torch.Tensor
     first: torch.Tensor  # per transition, the index of its episode's first frame (an anchored predictor's input)
+    moved: torch.Tensor  # per transition (M, 3), the net move since the first frame, this one's included
+
+
+def net_moves(trajs: Trajectories) -> np.ndarray:
+    """(N, 3) per frame, the net move from its episode's first frame through the move executed at that frame (the
+    position the next frame shows, in moves): what a `from_first` predictor draws from."""
+    step = MOVES[trajs.executed]
+    total = np.cumsum(step, 0)
+    before = np.repeat(total[trajs.episode_starts] - step[trajs.episode_starts], trajs.lengths, 0)
+    return total - before
 
 
 
@@ -118,17 +140,22 @@ class EncoderDecoder(nn.Module):
         residual: bool = True,
         skips: bool = False,
         anchor: bool = False,
+        from_first: bool = False,
     ) -> None:
         super().__init__()
         if anchor and not residual:
             raise ValueError("the predictor's anchor blends the first frame into a change of the current one: "
                              "it needs residual=true")
+        if from_first and anchor:
+            raise ValueError("a from_first predictor draws from the first frame alone; anchor does not apply: "
+                             "allowed: anchor=false with from_first=true")
         self.num_tasks, self.num_actions, self.residual, self.skips = num_tasks, num_actions, residual, skips
-        self.anchor = anchor
+        self.anchor, self.from_first = anchor, from_first
         conv = DCGANEncoder(6 if anchor else 3, base, norm=norm)
         self.encoder = nn.Sequential(conv, nn.Conv2d(conv.out_channels, code_dim, 4, 1, 0), nn.Flatten())
         self.embed = nn.Sequential(
-            nn.Linear(num_tasks + num_actions, embed_dim), nn.ReLU(True), nn.Linear(embed_dim, embed_dim)
+            nn.Linear(num_tasks + num_actions + (3 if from_first else 0), embed_dim), nn.ReLU(True),
+            nn.Linear(embed_dim, embed_dim),
         )
         self.decoder = DCGANDecoder(code_dim + embed_dim, base, out_channels=4 if anchor else 3, norm=norm,
                                     out_activation=not residual,
@@ -141,9 +168,15 @@ class EncoderDecoder(nn.Module):
 
     def forward(
         self, frames: torch.Tensor, actions: torch.Tensor, tasks: torch.Tensor, first: torch.Tensor | None = None,
+        moved: torch.Tensor | None = None,
     ) -> torch.Tensor:
         cond = torch.cat([one_hot(tasks, self.num_tasks), one_hot(actions, self.num_actions)], 1)
         seen = frames
+        if self.from_first:
+            if first is None or moved is None:
+                raise ValueError("a from_first predictor needs the episodes' first frames and their net moves")
+            cond = torch.cat([cond, moved.to(cond.dtype) / MOVE_SCALE], 1)
+            frames = seen = first
         if self.anchor:
             if first is None:
                 raise ValueError("an anchored predictor needs the episodes' first frames")
@@ -176,6 +209,7 @@ class EncDecPredictor(Checkpointed):
         rollout_steps: int = 1,  # predictions chained per training sequence (module docstring)
         anchor: bool = False,  # the first frame blended back in where nothing moves (module docstring)
         motion_weight: float = 0.0,  # extra weight on the pixels that move (module docstring)
+        from_first: bool = False,  # every frame drawn from the first one and the net move (module docstring)
         eval_batch: int = 256,  # open-loop rollouts
         snapshot_every: int = 100, log_every: int = 50,  # the fit loop's: guard snapshots, log records
     ) -> None:
@@ -191,9 +225,10 @@ class EncDecPredictor(Checkpointed):
         self.motion_weight = float(motion_weight)
         self.net = seeded(
             seed, lambda: EncoderDecoder(num_tasks, num_actions, base_channels, code_dim, embed_dim, norm, residual, self.skips,
-                                         bool(anchor))
+                                         bool(anchor), bool(from_first))
         ).to(self.device)
         self.opt = torch.optim.Adam(self.net.parameters(), lr=lr, betas=(float(betas[0]), float(betas[1])))
+        self._moves = torch.as_tensor(MOVES, dtype=torch.float32, device=self.device)
         self.rng = make_generator(self.device, seed)
         self.guard = DivergenceGuard(self.name, [self.net], [self.opt], snapshot_every=snapshot_every)
         self.loop = FitLoop(self.guard, log_every)
@@ -221,6 +256,7 @@ class EncDecPredictor(Checkpointed):
             torch.as_tensor(actions, dtype=torch.long, device=self.device),
             torch.as_tensor(trajs.frame_task()[src], dtype=torch.long, device=self.device),
             torch.as_tensor(np.repeat(trajs.episode_starts, trajs.lengths)[src], dtype=torch.long, device=self.device),
+            torch.as_tensor(net_moves(trajs)[src], dtype=torch.float32, device=self.device),
         )
         starts = self._sequence_starts(np.r_[src[1:] == dst[:-1], False])
         self.net.train()
@@ -260,10 +296,10 @@ class EncDecPredictor(Checkpointed):
         if self.input_noise > 0:
             seen = x + self.input_noise * torch.randn(x.shape, generator=self.rng, device=self.device)
         targets = [uint8_to_float(data.frames[data.dst[idx + i]]) for i in range(k)]
-        first = uint8_to_float(data.frames[data.first[idx]]) if self.net.anchor else None
+        first = uint8_to_float(data.frames[data.first[idx]]) if self.net.anchor or self.net.from_first else None
         loss = x.new_zeros(())
         for i, (before, y) in enumerate(zip([x, *targets], targets, strict=False)):
-            seen = self.net(seen, data.actions[idx + i], data.tasks[idx + i], first)
+            seen = self.net(seen, data.actions[idx + i], data.tasks[idx + i], first, data.moved[idx + i])
             loss = loss + motion_weighted_mse(seen, y, before, self.motion_weight) / k
         if not self.loop.update(loss, self.opt):
             return None
@@ -271,13 +307,15 @@ class EncDecPredictor(Checkpointed):
 
     # -- use ---------------------------------------------------------------------
     def step(self, frames: torch.Tensor, actions: torch.Tensor, task_ids: torch.Tensor,
-             first: torch.Tensor | None = None) -> torch.Tensor:
+             first: torch.Tensor | None = None, moved: torch.Tensor | None = None) -> torch.Tensor:
         """frames (B, 3, 64, 64) float in [-1, 1] on the device, actions (B,), task_ids (B,), the episodes' first
-        frames like `frames` (read by an anchored predictor only) -> (B, 3, 64, 64)."""
+        frames like `frames` (read by an anchored or from_first predictor only), and (B, 3) their net moves since
+        the first frame, this action included (read by a from_first predictor only) -> (B, 3, 64, 64)."""
         self.net.eval()
         with torch.inference_mode():
             return self.net(frames.to(self.device), actions.to(self.device), task_ids.to(self.device),
-                            None if first is None else first.to(self.device))
+                            None if first is None else first.to(self.device),
+                            None if moved is None else moved.to(self.device))
 
     def open_loop_error(self, trajs: Trajectories, horizons: Sequence[int] = (1, 5, 20)) -> dict:
         """Roll each episode out from its first frame with its true actions, feeding predictions back.
@@ -310,11 +348,13 @@ class EncDecPredictor(Checkpointed):
         tasks = torch.as_tensor(trajs.task[episodes], dtype=torch.long, device=self.device)
         first = to_tensor(trajs.frames[starts], self.device)
         frames = first
+        moved = torch.zeros((len(episodes), 3), device=self.device)
         for t in range(1, min(horizons[-1], int(lengths.max()) - 1) + 1):
             # episodes already past their end keep stepping with a clipped index; their errors are not counted
             prev = np.minimum(starts + t - 1, starts + lengths - 1)
             actions = torch.as_tensor(trajs.executed[prev], dtype=torch.long, device=self.device)
-            frames = self.step(frames, actions, tasks, first)
+            moved = moved + self._moves[actions]
+            frames = self.step(frames, actions, tasks, first, moved)
             if t in sums:
                 alive = torch.as_tensor(lengths > t, device=self.device)
                 real = to_tensor(trajs.frames[np.minimum(starts + t, starts + lengths - 1)], self.device)

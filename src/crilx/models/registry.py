@@ -87,9 +87,11 @@ class NextFramePredictor(Kept, Protocol):
         ...
 
     def step(self, frames: torch.Tensor, actions: torch.Tensor, task_ids: torch.Tensor,
-             first: torch.Tensor | None = None) -> torch.Tensor:
+             first: torch.Tensor | None = None, moved: torch.Tensor | None = None) -> torch.Tensor:
         """frames (B, 3, 64, 64) float in [-1, 1] -> next frames, same shape and range; `first` (like `frames`):
-        each episode's first frame, which a predictor may anchor what does not move to."""
+        each episode's first frame, which a predictor may anchor what does not move to; `moved` (B, 3): the net
+        move since the first frame, this action included (`crilx.sim.actions.MOVES` summed), which a predictor
+        may draw the arm's place from."""
         ...
 
     def open_loop_error(self, trajs: Trajectories, horizons: tuple[int, ...] = (1, 5, 20)) -> dict: ...

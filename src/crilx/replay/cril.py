@@ -17,7 +17,7 @@ from crilx.models.registry import FRAME_GENERATOR, PREDICTOR
 from crilx.replay.base import REPLAYS, StageContext
 from crilx.replay.diagnostics import save_json, save_replay_diagnostics
 from crilx.replay.generative import build_part
-from crilx.sim.actions import NUM_ACTIONS, STOP
+from crilx.sim.actions import MOVES, NUM_ACTIONS, STOP
 from crilx.trajectories import Trajectories
 
 
@@ -88,18 +88,21 @@ def imagine(
     p_stop = torch.zeros((cap, n), device=device)
     said_stop = torch.zeros((cap, n), dtype=torch.bool, device=device)
     alive = torch.ones(n, dtype=torch.bool, device=device)
+    moves = torch.as_tensor(MOVES, dtype=torch.float32, device=device)
+    moved = torch.zeros((n, 3), device=device)  # the net move since the first frame (a from_first predictor's input)
     for t in range(cap):
         p = policy(x).softmax(1)
         frames[t] = float_to_uint8(x)
         p_stop[t] = p[:, STOP]
         said_stop[t] = alive & (p.argmax(1) == STOP)
-        moves = p.clone()
-        moves[:, STOP] = -1.0
-        actions[t] = moves.argmax(1)  # the frame a trajectory ends on with stop is relabelled STOP below
+        choice = p.clone()
+        choice[:, STOP] = -1.0
+        actions[t] = choice.argmax(1)  # the frame a trajectory ends on with stop is relabelled STOP below
         alive &= ~said_stop[t]
         if not alive.any() or t == cap - 1:
             break
-        x = predictor.step(x, actions[t], tasks, x0)
+        moved = moved + moves[actions[t]]
+        x = predictor.step(x, actions[t], tasks, x0, moved)
     policy.train(was)
     f, a = frames.cpu().numpy(), actions.cpu().numpy()
     ln, stops = IMAGINATION_ENDS[end](p_stop.cpu().numpy(), said_stop.cpu().numpy(), min_length)
