@@ -9,19 +9,15 @@ STAGE: the checkpoint to restore (default 1, right after reach's own stage); N: 
 A pixel is goal-green where G - max(R, B) > 60 (the marker is (0, 204, 0); the table, the arm and the wall are
 below 0); a goal is a 4-connected group of such pixels, placed at its centroid, and the frame's goal is its largest.
 """
-import shutil
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import torch
-from omegaconf import OmegaConf
-from rollout import quick_split
+from rollout import quick_split, restore
 from scipy import ndimage
 
 from crilx.machine import describe
-from crilx.run import build_parts
 
 GREEN = 60
 
@@ -58,13 +54,7 @@ src = Path(sys.argv[1])
 stage = int(sys.argv[2]) if len(sys.argv) > 2 else 1
 n = int(sys.argv[3]) if len(sys.argv) > 3 else 200
 torch.set_num_threads(1)
-cfg = OmegaConf.load((sorted((src / ".hydra").glob("*/config.yaml")) or [src / ".hydra" / "config.yaml"])[-1])
-tmp = Path(tempfile.mkdtemp())
-(tmp / "checkpoints").mkdir()
-for p in (src / "checkpoints").glob(f"stage{stage}.*"):
-    shutil.copy(p, tmp / "checkpoints" / p.name)
-digest = torch.load(tmp / "checkpoints" / f"stage{stage}.pt", weights_only=False, map_location="cpu")["config_digest"]
-parts = build_parts(cfg, tmp, digest)
+cfg, parts = restore(src, stage)
 train, held = quick_split("reach-v3")
 real = np.concatenate([np.asarray(train.first_frames()), np.stack([f[0] for f, _ in held])])
 print(f"{src} at stage {stage}; CPU: {describe()['cpu']}\n")
@@ -74,4 +64,3 @@ print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
 real_xy = summary("real (20 training + 5 held-out)", real, None)
 torch.manual_seed(0)
 summary(f"generated, stage {stage}", np.asarray(parts.strategy.generator.sample(n, 0)), real_xy)
-shutil.rmtree(tmp)

@@ -14,20 +14,17 @@ predictor steps and batch, the run's seed), so that predictor settings compare u
 Demonstrations are the run's own training and held-out splits.
 """
 import argparse
-import shutil
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import torch
 from omegaconf import OmegaConf
-from rollout import arm, open_loop
+from rollout import arm, open_loop, restore
 
 from crilx.frames import to_tensor
 from crilx.machine import describe
 from crilx.models.registry import PREDICTOR
 from crilx.replay.generative import build_part
-from crilx.run import build_parts
 from crilx.sim.actions import NAMES, NUM_ACTIONS
 
 BINS = ((0, 1), (1, 5), (5, 10), (10, 20), (20, 40), (40, 80))
@@ -40,13 +37,7 @@ ap.add_argument("--refit", nargs="*", default=None, metavar="KEY=VALUE")
 args = ap.parse_args()
 src, stage, task = args.run, args.stage, args.task
 torch.set_num_threads(1)
-cfg = OmegaConf.load((sorted((src / ".hydra").glob("*/config.yaml")) or [src / ".hydra" / "config.yaml"])[-1])
-tmp = Path(tempfile.mkdtemp())
-(tmp / "checkpoints").mkdir()
-for p in (src / "checkpoints").glob(f"stage{stage}.*"):
-    shutil.copy(p, tmp / "checkpoints" / p.name)
-digest = torch.load(tmp / "checkpoints" / f"stage{stage}.pt", weights_only=False, map_location="cpu")["config_digest"]
-parts = build_parts(cfg, tmp, digest)
+cfg, parts = restore(src, stage)
 policy, predictor = parts.trainer.policy.eval(), parts.strategy.predictor
 name = parts.tasks[task]
 parts.stream.begin_stage(task, [task])  # the task's own stage: its training split, as the run split it
@@ -103,4 +94,3 @@ print("| --- | ---: | ---: | ---: | ---: |")
 for m in sorted(by_move):
     r = np.array(by_move[m], dtype=float)
     print(f"| {NAMES[m]} | {len(r)} | {r[:, 0].mean():.2f} | {r[:, 1].mean():.2f} | {r[:, 2].mean():.2f} |")
-shutil.rmtree(tmp)

@@ -1,12 +1,19 @@
 """What the predictor probes share: one task's quick-preset demonstrations split as a run splits them, an open-loop
-rollout of a held-out episode under its real moves, and the red arm read from frames, so that every probe measures
+rollout of a held-out episode under its real moves, the red arm read from frames, and a saved run restored at one
+stage's checkpoint, so that every probe measures
 the arm and rolls out the same way."""
+import shutil
+import tempfile
+from pathlib import Path
+
 import numpy as np
 import torch
+from omegaconf import OmegaConf
 
 from crilx.config import compose_config
 from crilx.data.store import DemoStore
 from crilx.frames import float_to_uint8, to_tensor
+from crilx.run import build_parts
 from crilx.sim.actions import MOVES
 from crilx.sources import spec_for_task
 
@@ -44,3 +51,15 @@ def open_loop(predictor, frames: np.ndarray, actions: np.ndarray, moves: int) ->
             x = predictor.step(x, torch.as_tensor(actions[t : t + 1]), task, first, moved)
             out.append(float_to_uint8(x)[0].numpy())
     return np.stack(out)
+
+
+def restore(run: Path, stage: int):
+    """A saved run's parts as they were right after `stage` (its config, its checkpoint of that stage only, copied
+    aside so the run is left alone): (config, RunParts)."""
+    cfg = OmegaConf.load((sorted((run / ".hydra").glob("*/config.yaml")) or [run / ".hydra" / "config.yaml"])[-1])
+    with tempfile.TemporaryDirectory() as tmp:
+        (Path(tmp) / "checkpoints").mkdir()
+        for p in (run / "checkpoints").glob(f"stage{stage}.*"):
+            shutil.copy(p, Path(tmp) / "checkpoints" / p.name)
+        saved = torch.load(Path(tmp) / "checkpoints" / f"stage{stage}.pt", weights_only=False, map_location="cpu")
+        return cfg, build_parts(cfg, Path(tmp), saved["config_digest"])
