@@ -52,16 +52,6 @@ if args.refit is not None:
 episodes = {"training": [train.episode(i) for i in range(train.num_episodes)], "held-out": held}
 
 
-class _Task:
-    """The predictor reads the run's task index; open_loop passes 0."""
-
-    def __init__(self, p, t):
-        self.p, self.t = p, t
-
-    def step(self, x, a, _task, first=None, moved=None):
-        return self.p.step(x, a, torch.full_like(_task, self.t), first, moved)
-
-
 def labels(frames: np.ndarray) -> np.ndarray:
     with torch.inference_mode():
         return policy(to_tensor(frames, "cpu")).argmax(1).numpy()
@@ -75,7 +65,7 @@ by_move: dict[int, list] = {}
 for split, eps in episodes.items():
     rows = {b: [] for b in BINS}
     for f, a in eps:
-        pred = open_loop(_Task(predictor, task), f, a, len(f))
+        pred = open_loop(predictor, f, a, len(f), task)
         lr, lp = labels(f[: len(pred)]), labels(pred)
         cr, cp = arm(f[: len(pred)])[0], arm(pred)[0]
         for t in range(len(pred)):

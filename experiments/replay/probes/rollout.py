@@ -36,19 +36,20 @@ def arm(frames: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return c, n
 
 
-def open_loop(predictor, frames: np.ndarray, actions: np.ndarray, moves: int) -> np.ndarray:
+def open_loop(predictor, frames: np.ndarray, actions: np.ndarray, moves: int, task: int = 0) -> np.ndarray:
     """Frames (T, 64, 64, 3) uint8 and their actions -> the predictor's frames from frames[0] under the real moves,
-    (min(T, moves + 1), 64, 64, 3) uint8, each prediction fed back; the first frame and the net move
-    are passed to every step (an anchored or from_first predictor reads them, the others ignore them)."""
+    (min(T, moves + 1), 64, 64, 3) uint8, each prediction fed back, the predictor told the run's task index `task`;
+    the first frame and the net move are passed to every step (an anchored or from_first predictor reads them, the
+    others ignore them)."""
     T = min(len(frames), moves + 1)
     first = to_tensor(frames[:1], "cpu")
     x, out = first, [frames[0]]
-    task = torch.zeros(1, dtype=torch.long)
+    task_ids = torch.full((1,), task, dtype=torch.long)
     moved = torch.zeros(1, 3)
     with torch.inference_mode():
         for t in range(T - 1):
             moved = moved + torch.as_tensor(MOVES[actions[t : t + 1]], dtype=torch.float32)
-            x = predictor.step(x, torch.as_tensor(actions[t : t + 1]), task, first, moved)
+            x = predictor.step(x, torch.as_tensor(actions[t : t + 1]), task_ids, first, moved)
             out.append(float_to_uint8(x)[0].numpy())
     return np.stack(out)
 
