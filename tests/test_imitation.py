@@ -17,6 +17,7 @@ from crilx.models.policy import POLICIES
 from crilx.report import ceiling
 from crilx.report.collect import load_run
 from crilx.sim.actions import STOP
+from crilx.train.policy_trainer import BalancedSampler
 from crilx.validate import validate
 
 
@@ -39,6 +40,43 @@ def test_epochs_give_every_method_the_same_updates_per_task_and_joint_their_sum(
     assert per_task == [math.ceil(10 * 1000 / 32), math.ceil(10 * 333 / 32), 20]
     assert b.stage_steps(Stage(0, [0, 1, 2], [0, 1, 2]), frames) == sum(per_task)
     assert Budget(steps=7, epochs=None, batch_size=32, curve_every=5).stage_steps(Stage(0, [0, 1], [0, 1]), frames) == 14
+
+
+def _draws(frame_task: list[int], n: int, shares=None, seed: int = 0) -> torch.Tensor:
+    ft = torch.tensor(frame_task)
+    idx = BalancedSampler(ft, torch.Generator().manual_seed(seed), shares).sample(n)
+    return torch.bincount(ft[idx], minlength=3)
+
+
+def test_the_sequential_offline_mix_draws_each_task_as_often_as_a_sequential_run():
+    """A sequential run with balanced replay, counted by sampling it stage by stage, against one offline stage of
+    the same total updates under offline_mix=sequential; the balanced mix gives every task a third instead."""
+    frames = {0: 1144, 1: 1000, 2: 1192}  # reach, button-press, drawer-open at the quick preset
+    b = Budget(steps=None, epochs=30, batch_size=32, curve_every=100, offline_mix="sequential")
+    tasks = [j for j, f in frames.items() for _ in range(f)]
+    staged = sum(_draws([j for j in tasks if j <= k], 32 * b.task_steps(frames[k]), seed=k) for k in frames)
+    offline = Stage(0, [0, 1, 2], [0, 1, 2])
+    total = 32 * b.stage_steps(offline, frames)
+    assert int(staged.sum()) == total
+    mixed = _draws(tasks, total, b.task_shares(offline, frames), seed=7)
+    assert torch.allclose(mixed.double() / total, staged.double() / total, atol=0.01)
+    assert staged[0] / total > 0.55 and staged[2] / total < 0.15  # far from a third each
+    balanced = Budget(None, 30, 32, 100).task_shares(offline, frames)
+    assert balanced is None and torch.allclose(_draws(tasks, total).double() / total, torch.full((3,), 1 / 3).double(),
+                                               atol=0.01)
+    assert b.task_shares(Stage(1, [1], [0, 1]), frames) is None  # a sequential stage stays balanced
+
+
+def test_task_shares_must_name_the_tasks_the_data_holds():
+    with pytest.raises(ValueError, match=r"task shares for tasks \[0, 1\], but the data holds tasks \[0, 1, 2\]"):
+        _draws([0, 1, 2], 8, {0: 0.5, 1: 0.5})
+
+
+def test_a_joint_run_records_its_task_shares(tmp_path):
+    out = run_tiny(tmp_path, "joint", "train.offline_mix=sequential", "eval.episodes=0", "eval.final_episodes=0")
+    (stage,) = out["spent"]["stages"]
+    shares = {int(k): v for k, v in stage["policy_task_shares"].items()}
+    assert sorted(shares) == [0, 1] and shares[0] > shares[1] and abs(sum(shares.values()) - 1) < 1e-4
 
 
 def test_a_run_in_epochs_records_the_updates_and_epochs_it_made(tmp_path):

@@ -61,6 +61,7 @@ class TrainSchema:
     channels_last: bool = False
     bf16: bool = False
     weight_average: float = 0.0
+    offline_mix: str = "balanced"  # a key of crilx.continual.OFFLINE_MIXES
 
 
 @dataclass

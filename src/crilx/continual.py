@@ -82,6 +82,7 @@ class Budget:
     epochs: float | None
     batch_size: int
     curve_every: int
+    offline_mix: str = "balanced"  # a key of OFFLINE_MIXES
 
     def task_steps(self, frames: int) -> int:
         if self.epochs is None:
@@ -90,6 +91,40 @@ class Budget:
 
     def stage_steps(self, stage: Stage, frames_per_task: Mapping[int, int]) -> int:
         return sum(self.task_steps(frames_per_task[j]) for j in stage.tasks)
+
+    def task_shares(self, stage: Stage, frames_per_task: Mapping[int, int]) -> dict[int, float] | None:
+        """Each task's share of the stage's batches; None: every task present equally (lambda_i = 1/t).
+
+        Only an offline stage (several tasks at once) can differ: its rule is `offline_mix`.
+        """
+        if len(stage.tasks) < 2:
+            return None
+        return OFFLINE_MIXES[self.offline_mix]([self.task_steps(frames_per_task[j]) for j in stage.tasks],
+                                               stage.tasks)
+
+
+def balanced_mix(updates: list[int], tasks: list[int]) -> dict[int, float] | None:
+    """The paper's offline model: every task a 1/t share of every batch, from the first update on."""
+    return None
+
+
+def sequential_mix(updates: list[int], tasks: list[int]) -> dict[int, float]:
+    """Each task the share of samples it gets over a whole sequential run with balanced replay.
+
+    A sequential method trains task k for U_k updates with the k tasks learned so far each 1/(k+1) of a batch, so
+    task i is drawn sum_{k>=i} U_k/(k+1) times over the run; the offline stage keeps those totals and differs from
+    the sequential run only in the order of its samples (interleaved, not staged). The balanced mix gives the first
+    task of three a third of the samples where a sequential run gives it about three fifths.
+    """
+    drawn = [sum(updates[k] / (k + 1) for k in range(i, len(updates))) for i in range(len(updates))]
+    total = sum(drawn)
+    return {j: d / total for j, d in zip(tasks, drawn)}
+
+
+OFFLINE_MIXES: dict[str, Callable[[list[int], list[int]], dict[int, float] | None]] = {
+    "balanced": balanced_mix,
+    "sequential": sequential_mix,
+}
 
 
 @dataclass
@@ -166,12 +201,14 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
         del replay  # its frames now live in `mixed`, which the policy and then the strategy's models train on
 
         state.task_boundaries.append(state.global_step)
-        steps = parts.budget.stage_steps(stage, {j: int(real.lengths[real.task == j].sum()) for j in stage.tasks})
+        frames_per_task = {j: int(real.lengths[real.task == j].sum()) for j in stage.tasks}
+        steps = parts.budget.stage_steps(stage, frames_per_task)
+        shares = parts.budget.task_shares(stage, frames_per_task)
         curve_point = _curve_recorder(parts, state, stage, steps, stage_t)
         with clock("policy_train"):
             fit = parts.trainer.fit(
                 mixed, steps, parts.budget.batch_size, on_step=curve_point,
-                progress=parts.progress, desc=f"policy {_label(parts, stage)}",
+                progress=parts.progress, desc=f"policy {_label(parts, stage)}", task_shares=shares,
             )
         stage_t["policy_train"] -= stage_t.get("eval_curve", 0.0)  # the curve's evaluations are counted apart
         state.global_step += steps
@@ -179,7 +216,7 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
             models = parts.strategy.after_task(ctx, real, mixed) or {}
         del mixed
         state.spent.append(_spent(stage, steps, parts.budget.batch_size, stage_t["policy_train"], real, replayed,
-                                  models, parts.strategy.memory_bytes()))
+                                  models, parts.strategy.memory_bytes(), shares))
         with clock("eval_accuracy"):
             row = parts.evaluator.accuracy_row(parts.trainer.policy, stage.learned, n)
         with clock("eval_success"):
@@ -256,10 +293,14 @@ def _replay_counts(replay: Trajectories) -> dict[str, dict[str, int]]:
 
 
 def _spent(stage: Stage, steps: int, batch: int, policy_seconds: float, real: Trajectories,
-           replayed: dict[str, dict[str, int]], models: dict[str, dict[str, Any]], memory_bytes: int) -> dict[str, Any]:
+           replayed: dict[str, dict[str, int]], models: dict[str, dict[str, Any]], memory_bytes: int,
+           shares: dict[int, float] | None = None) -> dict[str, Any]:
     """What this stage consumed, so parity between methods can be read off results.json."""
     per_task, eps = replayed["frames"], replayed["episodes"]
+    present = sorted(set(stage.tasks) | {int(t) for t in per_task})
+    shares = shares or {j: 1 / len(present) for j in present}
     return {"stage": stage.index, "policy_updates": steps, "policy_samples": steps * batch,
+            "policy_task_shares": {str(j): round(float(w), 6) for j, w in shares.items()},
             "policy_epochs": steps * batch / max(1, real.num_frames),  # passes over the stage's real frames
             "policy_seconds": float(policy_seconds), "replay_frames_per_task": per_task,
             "replay_episodes_per_task": eps, "models": models, "memory_bytes": int(memory_bytes)}

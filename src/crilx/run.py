@@ -114,7 +114,8 @@ def _train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
 
     parts = build_parts(cfg, run_dir, digest)
     loop = LoopParts(parts.tasks, parts.stream, parts.trainer, parts.strategy, parts.evaluator, parts.logger,
-                     Budget(cfg.train.steps, cfg.train.epochs, cfg.train.batch_size, cfg.train.curve_every),
+                     Budget(cfg.train.steps, cfg.train.epochs, cfg.train.batch_size, cfg.train.curve_every,
+                            cfg.train.offline_mix),
                      parts.device, cfg.seed, run_dir, progress=cfg.progress)
 
     def on_stage_done(st: RunState) -> None:

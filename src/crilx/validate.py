@@ -78,6 +78,10 @@ def check_settings(cfg: DictConfig) -> None:
         raise ConfigError(f"budget.replay_steps_per={cfg.budget.replay_steps_per} is unknown; allowed: "
                           f"{', '.join(STEP_RULES)}")
 
+    from crilx.continual import OFFLINE_MIXES
+
+    if cfg.train.get("offline_mix", "balanced") not in OFFLINE_MIXES:
+        raise ConfigError(f"train.offline_mix={cfg.train.offline_mix} is unknown; allowed: {', '.join(OFFLINE_MIXES)}")
     if cfg.budget.imagine_end not in IMAGINATION_ENDS:
         raise ConfigError(f"budget.imagine_end={cfg.budget.imagine_end} is unknown; allowed: "
                           f"{', '.join(IMAGINATION_ENDS)}")

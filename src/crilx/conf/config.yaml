@@ -45,6 +45,8 @@ train:
   channels_last: false  # NHWC policy and batches (faster convolutions on CPU and GPU)
   bf16: false           # policy forward under bf16 autocast; only where bf16 is native (AMX, AVX-512 BF16, a GPU)
   weight_average: 0.0   # d > 0: each stage ends with the policy set to the moving average of its weights (decay d)
+  offline_mix: balanced # how the offline model's one stage mixes its tasks: balanced (each 1/t of every batch, the
+                        # paper's) or sequential (each task as many samples as over a sequential run; crilx.continual)
 
 # Generative-replay budgets; the preset sets them, components read them. One rule for every generator, frame or
 # video: a step is one critic (or, for a VAE, one optimiser) update on `generator_batch` real frames, at base width

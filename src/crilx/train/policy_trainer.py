@@ -26,24 +26,37 @@ class BalancedSampler:
     """Draws frame indices so that every task present is equally likely (lambda_i = 1/t), on the device.
 
     A task first, uniformly, then a frame of that task uniformly: no per-sample
-    Python, and the mix stays balanced however many frames each task has.
+    Python, and the mix stays balanced however many frames each task has. `shares` (task -> weight) replaces the
+    uniform choice of task where a stage's rule says so (an offline stage's `train.offline_mix`).
     """
 
     frame_task: torch.Tensor  # (N,) task of each frame
     generator: torch.Generator
+    shares: Mapping[int, float] | None = None
     order: torch.Tensor = field(init=False)
     starts: torch.Tensor = field(init=False)
     counts: torch.Tensor = field(init=False)
+    weights: torch.Tensor | None = field(init=False)
 
     def __post_init__(self) -> None:
         self.order = torch.argsort(self.frame_task, stable=True)
-        _, counts = torch.unique_consecutive(self.frame_task[self.order], return_counts=True)
+        tasks, counts = torch.unique_consecutive(self.frame_task[self.order], return_counts=True)
         self.counts = counts
         self.starts = torch.cumsum(counts, 0) - counts
+        self.weights = None
+        if self.shares is not None:
+            present = [int(t) for t in tasks]
+            if set(present) != {int(t) for t in self.shares}:
+                raise ValueError(f"task shares for tasks {sorted(self.shares)}, but the data holds tasks {present}")
+            self.weights = torch.tensor([float(self.shares[t]) for t in present], dtype=torch.float64,
+                                        device=self.frame_task.device)
 
     def sample(self, n: int) -> torch.Tensor:
         dev = self.frame_task.device
-        t = torch.randint(len(self.counts), (n,), generator=self.generator, device=dev)
+        if self.weights is None:
+            t = torch.randint(len(self.counts), (n,), generator=self.generator, device=dev)
+        else:
+            t = torch.multinomial(self.weights, n, replacement=True, generator=self.generator)
         u = torch.rand(n, generator=self.generator, device=dev)
         offset = (u * self.counts[t]).long().clamp_max(self.counts[t] - 1)
         return self.order[self.starts[t] + offset]
@@ -104,15 +117,17 @@ class PolicyTrainer(Checkpointed):
         on_step: Callable[[int, float], None] | None = None,
         progress: bool = False,
         desc: str = "policy",
+        task_shares: Mapping[int, float] | None = None,
     ) -> dict[str, Any]:
-        """Train `steps` batches; `on_step(step, loss)` runs after each (curve points, logging).
+        """Train `steps` batches; `on_step(step, loss)` runs after each (curve points, logging); `task_shares`:
+        each task's share of the batches (None: equal).
 
         The summary: `final_loss` (mean of the last 20 losses; None if no step succeeded),
         `loss` (the last), `steps`, `seconds`, `samples_per_s` and `recoveries`.
         """
         frames = frames_to_device(np.asarray(data.frames), self.device)
         actions = torch.from_numpy(np.asarray(data.actions)).to(self.device)
-        sampler = BalancedSampler(torch.from_numpy(data.frame_task()).to(self.device), self.generator)
+        sampler = BalancedSampler(torch.from_numpy(data.frame_task()).to(self.device), self.generator, task_shares)
         self.policy.train()
         losses: list[float] = []
 
