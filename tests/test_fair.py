@@ -124,6 +124,26 @@ def test_where_the_data_is_cached_does_not_change_a_runs_identity(tmp_path):
     assert config_digest(tiny_config(tmp_path / "a", "cril", "seed=1")) != config_digest(a)
 
 
+def test_a_setting_added_later_leaves_a_runs_identity_alone_at_its_neutral_value(tmp_path):
+    """A sweep started before a setting existed resumes under the code that added it: at the value that does what
+    the code did before, the setting is not part of the digest; at any other value it is."""
+    from omegaconf import OmegaConf, open_dict
+
+    from conftest import tiny_config
+    from crilx.run import NEUTRAL_SETTINGS, config_digest
+
+    cfg = tiny_config(tmp_path, "cril")
+    older = OmegaConf.create(OmegaConf.to_container(cfg))
+    with open_dict(older):
+        for key in NEUTRAL_SETTINGS:
+            group, _, name = key.rpartition(".")
+            assert OmegaConf.select(older, key) == NEUTRAL_SETTINGS[key]  # the defaults are the neutral values
+            del older[group][name]
+    assert config_digest(older) == config_digest(cfg)
+    for change in ("train.offline_mix=sequential", "predictor.from_first=true", "predictor.motion_weight=1.0"):
+        assert config_digest(tiny_config(tmp_path, "cril", change)) != config_digest(cfg), change
+
+
 def test_rollouts_after_the_last_task_only_keep_one_row_of_s_per_stage(tmp_path):
     out = run_tiny(tmp_path, "finetune", "eval.episodes=0", "eval.final_episodes=2")
     assert len(out["success"]) == len(out["accuracy"]) == 2

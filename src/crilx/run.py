@@ -56,12 +56,27 @@ def seed_everything(seed: int) -> None:
     torch.manual_seed(seed)
 
 
+# Settings added after runs were recorded, at the value that does what the code did before they existed: left out
+# of the digest at that value, so a sweep started under older code resumes under newer code. A setting belongs here
+# only if its value here means "as before" for good; a new setting that changes nothing by default is added here.
+NEUTRAL_SETTINGS: dict[str, Any] = {
+    "predictor.motion_weight": 0.0,
+    "predictor.from_first": False,
+    "train.offline_mix": "balanced",
+}
+
+
 def config_digest(cfg: DictConfig) -> str:
     """Hash of what determines the results (not where they go, where the data is cached or how they are shown),
     so a finished run is recognised on another machine whose demonstration store lives elsewhere."""
     c = OmegaConf.to_container(cfg, resolve=True)
     for k in ("out_root", "progress", "logger", "sweep"):
         c.pop(k, None)  # type: ignore[union-attr]
+    for key, value in NEUTRAL_SETTINGS.items():
+        group, _, name = key.rpartition(".")
+        node = c.get(group)  # type: ignore[union-attr]
+        if isinstance(node, dict) and name in node and node[name] == value and type(node[name]) is type(value):
+            del node[name]
     c.get("data", {}).pop("workers", None)  # type: ignore[union-attr]
     c.get("data", {}).pop("root", None)  # type: ignore[union-attr]  # the store's cache key holds what matters
     c.get("eval", {}).pop("workers", None)  # type: ignore[union-attr]
