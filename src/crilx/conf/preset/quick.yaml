@@ -1,8 +1,9 @@
 # @package _global_
 # The default: 3 tasks, 20 training demonstrations each, budgets sized for the seven-method, five-seed sweep on a
 # 2-core CPU (two runs at a time, one torch thread each): 179.7 min measured at cd3087c (AMD EPYC,
-# experiments/quick/NOTES.md); with the goal marker and averaged weights the sweep has not been run (per run on the
-# Intel Xeon: joint 6, rehearsal 6, cril with the U-Net 11 min). Far below the paper's budgets: see preset=paper.
+# experiments/quick/NOTES.md); with the goal marker and averaged weights (c4e5696) one seed is 57 run-minutes on an
+# AVX-512 AMD EPYC, about 143 min for five seeds, and 1.5 times that on an AVX2-only one
+# (experiments/quick_marker/sweep/NOTES.md). Far below the paper's budgets: see preset=paper.
 # The policy's 30 epochs (about 900-1100 updates a task) come from the measured curve of single-task success
 # against epochs in experiments/ceiling/.
 preset:
