@@ -140,8 +140,21 @@ def test_a_setting_added_later_leaves_a_runs_identity_alone_at_its_neutral_value
             assert OmegaConf.select(older, key) == NEUTRAL_SETTINGS[key]  # the defaults are the neutral values
             del older[group][name]
     assert config_digest(older) == config_digest(cfg)
-    for change in ("train.offline_mix=sequential", "predictor.from_first=true", "predictor.motion_weight=1.0"):
+    for change in ("predictor.from_first=true", "predictor.motion_weight=1.0"):
         assert config_digest(tiny_config(tmp_path, "cril", change)) != config_digest(cfg), change
+    joint = tiny_config(tmp_path, "joint")
+    assert config_digest(tiny_config(tmp_path, "joint", "train.offline_mix=sequential")) != config_digest(joint)
+
+
+def test_a_setting_only_the_offline_model_reads_leaves_a_continual_runs_identity_alone(tmp_path):
+    """A preset may pick the offline model's task mix without changing the digest of the continual runs it
+    recorded before: they never read it."""
+    from conftest import tiny_config
+    from crilx.run import config_digest
+
+    for method in ("cril", "rehearsal", "finetune"):
+        cfg = tiny_config(tmp_path, method)
+        assert config_digest(tiny_config(tmp_path, method, "train.offline_mix=sequential")) == config_digest(cfg)
 
 
 def test_rollouts_after_the_last_task_only_keep_one_row_of_s_per_stage(tmp_path):

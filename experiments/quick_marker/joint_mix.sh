@@ -1,7 +1,8 @@
 #!/bin/bash
 # the offline model at the quick preset with train.offline_mix=sequential (each task drawn as often as over a
-# sequential run with balanced replay), seeds 0-4, one thread a run, beside the sweep's joint (offline_mix=balanced).
-# usage: joint_mix.sh OUT SEEDS   (then: python -m crilx.report.record OUT/quick experiments/quick_marker/joint_mix)
+# sequential run with balanced replay), one thread a run: the runs of sweep/runs/joint (the preset's mix since then,
+# so at main `make sweep METHODS=joint` makes the same runs), beside joint_balanced/ (the paper's equal shares).
+# usage: joint_mix.sh OUT SEEDS   (then: python -m crilx.report.record OUT/quick experiments/quick_marker/sweep/runs)
 out=${1:?usage: joint_mix.sh OUT SEEDS}
 seeds=${2:-0,1,2,3,4}
 cd "$(git rev-parse --show-toplevel)"

@@ -28,7 +28,7 @@ from crilx.io import atomic_write_json
 from crilx.loggers import build_logger
 from crilx.models.dcgan import num_bytes
 from crilx.models.policy import POLICIES
-from crilx.replay import build_replay
+from crilx.replay import REPLAYS, build_replay
 from crilx.runlock import holding
 from crilx.sources import source_of
 from crilx.stream import TaskStream
@@ -65,6 +65,17 @@ NEUTRAL_SETTINGS: dict[str, Any] = {
     "train.offline_mix": "balanced",
 }
 
+# Settings that only an offline strategy (one stage over all tasks) reads: left out of every other run's digest, so a
+# preset can set them without changing the identity of the continual runs it already recorded.
+OFFLINE_SETTINGS: tuple[str, ...] = ("train.offline_mix",)
+
+
+def _drop(c: dict[str, Any], key: str) -> None:
+    group, _, name = key.rpartition(".")
+    node = c.get(group)
+    if isinstance(node, dict):
+        node.pop(name, None)
+
 
 def config_digest(cfg: DictConfig) -> str:
     """Hash of what determines the results (not where they go, where the data is cached or how they are shown),
@@ -73,10 +84,12 @@ def config_digest(cfg: DictConfig) -> str:
     for k in ("out_root", "progress", "logger", "sweep"):
         c.pop(k, None)  # type: ignore[union-attr]
     for key, value in NEUTRAL_SETTINGS.items():
-        group, _, name = key.rpartition(".")
-        node = c.get(group)  # type: ignore[union-attr]
-        if isinstance(node, dict) and name in node and node[name] == value and type(node[name]) is type(value):
-            del node[name]
+        found = OmegaConf.select(cfg, key, default=None)
+        if found == value and type(found) is type(value):
+            _drop(c, key)  # type: ignore[arg-type]
+    if not REPLAYS.get(cfg.replay.name).offline:
+        for key in OFFLINE_SETTINGS:
+            _drop(c, key)  # type: ignore[arg-type]
     c.get("data", {}).pop("workers", None)  # type: ignore[union-attr]
     c.get("data", {}).pop("root", None)  # type: ignore[union-attr]  # the store's cache key holds what matters
     c.get("eval", {}).pop("workers", None)  # type: ignore[union-attr]

@@ -23,6 +23,8 @@ train:
   curve_every: 100
   weight_average: 0.99  # end each stage on the moving average of the weights: steadies closed-loop success
                         # (experiments/quick/NOTES.md); every method alike
+  offline_mix: sequential  # the offline model draws each task as often as rehearsal does over its three stages:
+                           # 0.820 -> 0.940 success, reach 0.48 -> 0.86, five seeds (experiments/quick_marker/joint_mix)
 budget:
   generator_steps: 200
   generator_batch: 32
