@@ -182,6 +182,11 @@ def test_ceiling_cli_trains_each_task_alone_records_and_resumes(tmp_path, capsys
     before = [(p.stat().st_mtime_ns, p.read_bytes()) for p in [*trained, *runs]]
     assert main(args) == 0  # a rerun finds both runs finished: nothing is trained or recorded again
     assert [(p.stat().st_mtime_ns, p.read_bytes()) for p in [*trained, *runs]] == before
+    capsys.readouterr()
+    assert main([*args, "train.lr=0.002"]) == 2  # another config into the same runs: one line, nothing overwritten
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "holds a run with another config" in err, err
+    assert [(p.stat().st_mtime_ns, p.read_bytes()) for p in [*trained, *runs]] == before
     assert main(["--demos", "0", *TINY]) == 2
     assert "--demos 0 is invalid" in capsys.readouterr().err
 

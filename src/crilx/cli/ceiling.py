@@ -83,13 +83,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Exception as e:  # Hydra's composition errors
         print(f"{PROG}: error: {str(e).splitlines()[0]}", file=sys.stderr)
         return 2
-    from crilx.run import train
+    from crilx.run import RunConflictError, train
+    from crilx.runlock import RunInUseError
 
     for i, (run_dir, cfg) in enumerate(runs):
         log.info("ceiling %d/%d: %s, %d demonstrations -> %s", i + 1, len(runs), cfg.task_sequence.tasks[0],
                  cfg.data.train_episodes, run_dir)
         try:
             train(cfg, run_dir)
+        except (RunConflictError, RunInUseError) as e:
+            print(f"{PROG}: error: {e}", file=sys.stderr)
+            return 2
         except OSError as e:
             line = path_error(e, {"out_root": cfg.out_root, "data.root": cfg.data.root})
             if line is None:
