@@ -155,6 +155,9 @@ def test_a_setting_only_the_offline_model_reads_leaves_a_continual_runs_identity
     for method in ("cril", "rehearsal", "finetune"):
         cfg = tiny_config(tmp_path, method)
         assert config_digest(tiny_config(tmp_path, method, "train.offline_mix=sequential")) == config_digest(cfg)
+    one = tiny_config(tmp_path, "joint", "task_sequence.limit=1")  # one task: nothing to mix
+    assert config_digest(tiny_config(tmp_path, "joint", "task_sequence.limit=1", "train.offline_mix=sequential")) \
+        == config_digest(one)
 
 
 def test_rollouts_after_the_last_task_only_keep_one_row_of_s_per_stage(tmp_path):

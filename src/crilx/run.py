@@ -65,8 +65,9 @@ NEUTRAL_SETTINGS: dict[str, Any] = {
     "train.offline_mix": "balanced",
 }
 
-# Settings that only an offline strategy (one stage over all tasks) reads: left out of every other run's digest, so a
-# preset can set them without changing the identity of the continual runs it already recorded.
+# Settings that only an offline strategy (one stage over several tasks) reads: left out of every other run's digest
+# (a continual run, or an offline run of one task: crilx-ceiling's), so a preset can set them without changing the
+# identity of the runs it already recorded.
 OFFLINE_SETTINGS: tuple[str, ...] = ("train.offline_mix",)
 
 
@@ -87,7 +88,7 @@ def config_digest(cfg: DictConfig) -> str:
         found = OmegaConf.select(cfg, key, default=None)
         if found == value and type(found) is type(value):
             _drop(c, key)  # type: ignore[arg-type]
-    if not REPLAYS.get(cfg.replay.name).offline:
+    if not REPLAYS.get(cfg.replay.name).offline or len(tasks_of(cfg)) < 2:
         for key in OFFLINE_SETTINGS:
             _drop(c, key)  # type: ignore[arg-type]
     c.get("data", {}).pop("workers", None)  # type: ignore[union-attr]
