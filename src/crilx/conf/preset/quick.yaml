@@ -2,7 +2,7 @@
 # The default: 3 tasks, 20 training demonstrations each, budgets sized for the seven-method, five-seed sweep on a
 # 2-core CPU (two runs at a time, one torch thread each): 179.7 min measured at cd3087c (AMD EPYC,
 # experiments/quick/NOTES.md); with the goal marker and averaged weights (c4e5696) one seed is 57 run-minutes on an
-# AVX-512 AMD EPYC, about 143 min for five seeds, and 1.5 times that on an AVX2-only one
+# AVX-512 AMD EPYC, an estimated 143 min for five seeds, and about 1.5 times that on an AVX2-only one
 # (experiments/quick_marker/sweep/NOTES.md). Far below the paper's budgets: see preset=paper.
 # The policy's 30 epochs (about 900-1100 updates a task) come from the measured curve of single-task success
 # against epochs in experiments/ceiling/.
@@ -24,7 +24,8 @@ train:
   weight_average: 0.99  # end each stage on the moving average of the weights: steadies closed-loop success
                         # (experiments/quick/NOTES.md); every method alike
   offline_mix: sequential  # the offline model draws each task as often as rehearsal does over its three stages:
-                           # 0.820 -> 0.940 success, reach 0.48 -> 0.86, five seeds (experiments/quick_marker/joint_mix)
+                           # 0.820 -> 0.940 success, reach 0.48 -> 0.86, five seeds, AVX2 AMD EPYC
+                           # (experiments/quick_marker/NOTES.md, "The offline model's task mix")
 budget:
   generator_steps: 200
   generator_batch: 32
