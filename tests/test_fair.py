@@ -138,9 +138,9 @@ def test_a_setting_added_later_leaves_a_runs_identity_alone_at_its_neutral_value
         for key in NEUTRAL_SETTINGS:
             group, _, name = key.rpartition(".")
             assert OmegaConf.select(older, key) == NEUTRAL_SETTINGS[key]  # the defaults are the neutral values
-            del older[group][name]
+            del OmegaConf.select(older, group)[name]
     assert config_digest(older) == config_digest(cfg)
-    for change in ("predictor.from_first=true", "predictor.motion_weight=1.0"):
+    for change in ("predictor.from_first=true", "predictor.motion_weight=1.0", "data.env.object_marker=true"):
         assert config_digest(tiny_config(tmp_path, "cril", change)) != config_digest(cfg), change
     joint = tiny_config(tmp_path, "joint")
     assert config_digest(tiny_config(tmp_path, "joint", "train.offline_mix=sequential")) != config_digest(joint)

@@ -210,3 +210,34 @@ def test_a_parents_guess_is_not_taken_for_the_users_choice():
     r = _python("import crilx.sim.render as r\nprint(r._USER_CHOICE)", MUJOCO_GL="osmesa",
                 CRILX_GL_PRESELECTED="osmesa")
     assert r.returncode == 0 and r.stdout.strip() == "None", r.stderr[-2000:]
+
+
+def _object_marker_pixels(frame: np.ndarray) -> np.ndarray:
+    from crilx.sim.render import OBJECT_MARKER_RGB
+
+    return np.all(frame == np.asarray(OBJECT_MARKER_RGB, np.uint8), axis=-1)
+
+
+def test_the_object_marker_shows_the_puck_that_the_gripper_covers():
+    """push's puck sits under the red gripper at reset; the marker draws it where it is, and moves with it."""
+    from crilx.sim.render import project_point
+
+    plain, marked = DiscreteEnv("push-v3"), DiscreteEnv("push-v3", EnvSettings(object_marker=True))
+    try:
+        a, b = plain.reset(3), marked.reset(3)
+        assert not _object_marker_pixels(a).any()
+        mark = _object_marker_pixels(b)
+        assert 2 <= mark.sum() <= 40
+        env = marked.unwrapped
+        cam = mujoco_camera(marked)
+        u, v, _ = project_point(env.model, env.data, cam, marked.object_position(), 0.02, 64)
+        rows, cols = np.nonzero(mark)
+        assert abs(cols.mean() + 0.5 - u) < 1.0 and abs(rows.mean() + 0.5 - v) < 1.0
+        assert _changed_pixels(np.where(mark[..., None], 0, a), np.where(mark[..., None], 0, b)) == 0  # only the dot
+    finally:
+        plain.close()
+        marked.close()
+
+
+def mujoco_camera(env: DiscreteEnv) -> int:
+    return env.renderer.camera.fixedcamid

@@ -35,6 +35,7 @@ class EnvSchema:
     reflections: bool = False
     msaa_samples: int = 0
     goal_marker: bool = False
+    object_marker: bool = False
 
 
 @dataclass

@@ -63,6 +63,7 @@ NEUTRAL_SETTINGS: dict[str, Any] = {
     "predictor.motion_weight": 0.0,
     "predictor.from_first": False,
     "train.offline_mix": "balanced",
+    "data.env.object_marker": False,
 }
 
 # Settings that only an offline strategy (one stage over several tasks) reads: left out of every other run's digest
@@ -72,8 +73,10 @@ OFFLINE_SETTINGS: tuple[str, ...] = ("train.offline_mix",)
 
 
 def _drop(c: dict[str, Any], key: str) -> None:
-    group, _, name = key.rpartition(".")
-    node = c.get(group)
+    *path, name = key.split(".")
+    node: Any = c
+    for part in path:
+        node = node.get(part) if isinstance(node, dict) else None
     if isinstance(node, dict):
         node.pop(name, None)
 

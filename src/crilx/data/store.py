@@ -90,6 +90,8 @@ class DemoSpec:
             del d["dart_noise"]  # noise-free specs keep the keys they had before the setting existed
         if not d["env"].get("goal_marker"):
             del d["env"]["goal_marker"]  # so do frames without the goal marker
+        if not d["env"].get("object_marker"):
+            del d["env"]["object_marker"]  # and without the object marker
         blob = json.dumps({"format": STORE_FORMAT, **d}, sort_keys=True)
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 

@@ -25,6 +25,8 @@ class EnvSettings:
     reflections: bool = False
     msaa_samples: int = 0  # multisample anti-aliasing costs 2.4x render time under OSMesa; the goal stays visible without
     goal_marker: bool = False  # the goal site drawn over the arm that hides it (crilx.sim.render.FrameRenderer)
+    object_marker: bool = False  # the task's object (Meta-World's first `_get_pos_objects`) drawn as a blue dot over
+                                 # the arm that hides it: the puck of push, sweep and sweep-into is 0-3 pixels in view
 
 
 class DiscreteEnv:
@@ -125,7 +127,13 @@ class DiscreteEnv:
         """(64, 64, 3) uint8 frame from the top-view camera (shadows and reflections as configured)."""
         if self.renderer is None:
             return np.zeros((self.settings.frame_size, self.settings.frame_size, 3), np.uint8)
-        return self.renderer.render(self.env.data)
+        objects = self.object_position()[None] if self.settings.object_marker else None
+        return self.renderer.render(self.env.data, objects)
+
+    def object_position(self) -> np.ndarray:
+        """(3,) where the task's object is: the first of Meta-World's own `_get_pos_objects()` (the puck, the
+        button, the handle; reach's idle puck)."""
+        return np.asarray(self.env._get_pos_objects(), np.float64)[:3]
 
     def close(self) -> None:
         if self.renderer is not None:

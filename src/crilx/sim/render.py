@@ -83,6 +83,8 @@ def ensure_backend() -> str:
 # The goal marker's colour: Meta-World's own goal green (drawer, door, push, window). reach's goal site is red, the
 # colour of the arm that covers it, so a marker in its own colour would vanish against the gripper.
 MARKER_RGB = (0, 204, 0)
+OBJECT_MARKER_RGB = (30, 80, 255)  # blue: unlike the wood, the red arm and objects, the green goal and the grey base
+OBJECT_MARKER_RADIUS = 0.02  # metres: the puck's radius (push, sweep-into), so the dot is about the object's size
 
 
 def goal_site(model) -> int | None:
@@ -103,15 +105,19 @@ def project_sphere(model, data, camera: int, site: int, size: int) -> tuple[floa
     where nothing covers the goal, it landed within 0.2 pixel of the rendered dot's centroid (six resets, measured
     once); tests/test_render.py checks that the marker covers the rendered dot.
     """
-    pos = data.site_xpos[site]
+    return project_point(model, data, camera, data.site_xpos[site], float(model.site_size[site][0]), size)
+
+
+def project_point(model, data, camera: int, pos: np.ndarray, radius: float, size: int) -> tuple[float, float, float]:
+    """Where a sphere of `radius` metres at world position `pos` lands in the frame: (column, row, radius) px."""
     rot = data.cam_xmat[camera].reshape(3, 3)
-    p = rot.T @ (pos - data.cam_xpos[camera])
+    p = rot.T @ (np.asarray(pos, np.float64) - data.cam_xpos[camera])
     depth = -float(p[2])
     f = (size / 2) / np.tan(np.deg2rad(float(model.cam_fovy[camera])) / 2)
-    return f * p[0] / depth + size / 2, -f * p[1] / depth + size / 2, f * float(model.site_size[site][0]) / depth
+    return f * p[0] / depth + size / 2, -f * p[1] / depth + size / 2, f * radius / depth
 
 
-def draw_marker(frame: np.ndarray, u: float, v: float, radius: float) -> None:
+def draw_marker(frame: np.ndarray, u: float, v: float, radius: float, rgb: tuple[int, int, int] = MARKER_RGB) -> None:
     """Paint, in place, every pixel whose centre lies within `radius` of (u, v); at least the nearest one."""
     h, w = frame.shape[:2]
     cols, rows = np.arange(w) + 0.5, np.arange(h) + 0.5
@@ -120,7 +126,7 @@ def draw_marker(frame: np.ndarray, u: float, v: float, radius: float) -> None:
         i, j = int(np.floor(v)), int(np.floor(u))
         if 0 <= i < h and 0 <= j < w:
             inside[i, j] = True
-    frame[inside] = MARKER_RGB
+    frame[inside] = rgb
 
 
 class FrameRenderer:
@@ -134,6 +140,8 @@ class FrameRenderer:
     `goal_marker` draws the task's goal site over everything, as a dot of the size it has where it is in view:
     on reach the gripper covers the goal for the last 12 cm of its approach, exactly where the policy decides
     where its level legs end (experiments/ceiling/), so the frame never shows the one thing the decision needs.
+    `render(data, objects)` draws, before the goal, a blue dot of the puck's size at each given world position: the
+    caller's (`crilx.sim.env.DiscreteEnv` passes the task's object with `object_marker`).
     """
 
     def __init__(self, model, size: int, camera: str, shadows: bool = False, reflections: bool = False,
@@ -163,8 +171,8 @@ class FrameRenderer:
         self.size = size
         self._goal = goal_site(model) if goal_marker else None
 
-    def render(self, data) -> np.ndarray:
-        """(size, size, 3) uint8, top row first."""
+    def render(self, data, objects: np.ndarray | None = None) -> np.ndarray:
+        """(size, size, 3) uint8, top row first; `objects`: (k, 3) world positions to mark, or None."""
         mj = self._mj
         self.gl.make_current()
         mj.mjr_setBuffer(mj.mjtFramebuffer.mjFB_OFFSCREEN, self.context)
@@ -172,8 +180,12 @@ class FrameRenderer:
         mj.mjr_render(self.rect, self.scene, self.context)
         mj.mjr_readPixels(self._out, None, self.rect, self.context)
         frame = np.flipud(self._out).copy()
+        cam = self.camera.fixedcamid
+        for pos in () if objects is None else objects:
+            u, v, r = project_point(self.model, data, cam, pos, OBJECT_MARKER_RADIUS, self.size)
+            draw_marker(frame, u, v, r, OBJECT_MARKER_RGB)
         if self._goal is not None:
-            draw_marker(frame, *project_sphere(self.model, data, self.camera.fixedcamid, self._goal, self.size))
+            draw_marker(frame, *project_sphere(self.model, data, cam, self._goal, self.size))
         return frame
 
     def close(self) -> None:
