@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import torch
 
-from conftest import run_tiny
+from conftest import run_tiny, tiny_config
 from crilx.replay.cril import end_on_argmax, end_on_peak, end_on_peak_move, imagine
 from crilx.sim.actions import STOP
 
@@ -82,3 +82,16 @@ def test_cril_run_writes_its_diagnostics(tmp_path):
     stats = out["replay_stats"][1]
     assert stats["replay_episodes"] == 3 and sum(stats["replay_actions"]) == stats["replay_frames"]
     assert out["memory_bytes"] > 0
+
+
+def test_cril_replays_episode_factor_times_the_new_tasks_demonstrations(tmp_path):
+    out = run_tiny(tmp_path, "cril", "replay.episode_factor=2")
+    assert out["replay_stats"][1]["replay_episodes"] == 6
+
+
+def test_a_replay_factor_below_one_is_refused(tmp_path):
+    from crilx.config import ConfigError
+    from crilx.validate import validate
+
+    with pytest.raises(ConfigError, match="replay.episode_factor=0 is invalid"):
+        validate(tiny_config(tmp_path, "cril", "replay.episode_factor=0"))

@@ -64,6 +64,7 @@ NEUTRAL_SETTINGS: dict[str, Any] = {
     "predictor.from_first": False,
     "train.offline_mix": "balanced",
     "data.env.object_marker": False,
+    "replay.episode_factor": 1,
 }
 
 # Settings that only an offline strategy (one stage over several tasks) reads: left out of every other run's digest

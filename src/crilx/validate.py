@@ -103,6 +103,10 @@ def check_settings(cfg: DictConfig) -> None:
     for key in ("input_noise", "motion_weight"):
         if (cfg.get("predictor") or {}).get(key) is not None:
             _positive(cfg, f"predictor.{key}", allow_zero=True)
+    factor = (cfg.get("replay") or {}).get("episode_factor")
+    if factor is not None and not (isinstance(factor, int) and factor >= 1):
+        raise ConfigError(f"replay.episode_factor={factor} is invalid; allowed: a whole number >= 1 (1: as many "
+                          "imagined trajectories per earlier task as the new task has demonstrations)")
     tau = cfg.eval.get("stop_threshold")
     if tau is not None and not 0.0 < tau <= 1.0:
         raise ConfigError(f"eval.stop_threshold={tau} is invalid; allowed: a probability in (0, 1], or null (argmax)")

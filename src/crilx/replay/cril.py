@@ -122,7 +122,10 @@ class CRIL:
     offline = False
 
     def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int, length_margin: float,
-                 imagine_end: str = "argmax") -> None:
+                 imagine_end: str = "argmax", episode_factor: int = 1) -> None:
+        """`episode_factor` k: each earlier task is replayed as k x (the new task's demonstrations) imagined
+        trajectories (1: as many as a rehearsal memory holds, the parity rule). The policy's budget stays the same;
+        more first frames only spread that budget over more of the generator's scenes."""
         self.device = device
         self.generator, self.gen_budget = build_part(cfg, FRAME_GENERATOR, num_tasks, device, seed)
         self.predictor, self.pred_budget = build_part(cfg, PREDICTOR, num_tasks, device, seed + 7,
@@ -131,13 +134,16 @@ class CRIL:
         if imagine_end not in IMAGINATION_ENDS:
             raise ValueError(f"replay.imagine_end={imagine_end} is unknown; allowed: {', '.join(IMAGINATION_ENDS)}")
         self.imagine_end = imagine_end
+        if int(episode_factor) < 1:
+            raise ValueError(f"replay.episode_factor={episode_factor} must be a whole number of at least 1")
+        self.episode_factor = int(episode_factor)
         self.caps: dict[int, int] = {}  # per learned task: the longest demonstration, the rollout cap
         self.shortest: dict[int, int] = {}  # per learned task: the shortest demonstration
 
     def before_task(self, ctx: StageContext) -> Trajectories:
         parts = []
         for task in sorted(self.caps):
-            first = self.generator.sample(ctx.new_episodes, task)
+            first = self.generator.sample(self.episode_factor * ctx.new_episodes, task)
             cap = max(2, int(round(self.caps[task] * self.length_margin)))
             episodes = imagine(first, task, ctx.policy, self.predictor, cap, self.device, self.imagine_end,
                                min(self.shortest.get(task, 1), cap))
