@@ -95,3 +95,54 @@ def test_a_replay_factor_below_one_is_refused(tmp_path):
 
     with pytest.raises(ConfigError, match="replay.episode_factor=0 is invalid"):
         validate(tiny_config(tmp_path, "cril", "replay.episode_factor=0"))
+
+
+def test_soft_labels_are_the_policys_move_distribution_with_the_hard_label_as_argmax():
+    first = np.full((3, 64, 64, 3), 40, np.uint8)
+    hard = imagine(first, 0, _PeakingPolicy(), _BrightenPredictor(), cap=8, device=torch.device("cpu"), end="peak",
+                   min_length=2)
+    soft = imagine(first, 0, _PeakingPolicy(), _BrightenPredictor(), cap=8, device=torch.device("cpu"), end="peak",
+                   min_length=2, soft=True)
+    for (f, a), (g, b, q) in zip(hard, soft):
+        assert np.array_equal(f, g) and np.array_equal(a, b)
+        assert q.shape == (len(b), 7) and np.allclose(q.sum(1), 1.0)
+        assert np.array_equal(q.argmax(1), b)  # the soft label's likeliest action is the hard one
+        assert np.all(q[:-1, STOP] == 0.0) and q[-1, STOP] == 1.0  # the trajectory goes on from every frame but its last
+
+
+def test_soft_targets_travel_with_their_frames_and_real_frames_get_one_hot():
+    from crilx.trajectories import Trajectories
+
+    f = np.zeros((2, 64, 64, 3), np.uint8)
+    q = np.array([[0.0, 0.6, 0.4, 0, 0, 0, 0], [1.0, 0, 0, 0, 0, 0, 0]], np.float32)
+    replay = Trajectories.from_episodes([(f, np.array([1, 0]), q)], 0, replayed=True)
+    real = Trajectories.from_episodes([(f[:1], np.array([3]))], 1)
+    mixed = Trajectories.concat([real, replay])
+    assert mixed.targets.shape == (3, 7) and mixed.targets[0, 3] == 1.0 and mixed.targets[0].sum() == 1.0
+    assert np.array_equal(mixed.targets[1:], q)
+    assert np.array_equal(mixed.of_task(0).targets, q) and mixed.of_task(1).targets.shape == (1, 7)
+    assert Trajectories.concat([real, real]).targets is None  # nothing soft: the container is as it was
+
+
+def test_the_trainer_learns_a_soft_label_not_its_argmax():
+    """Against a 0.7 / 0.3 target a policy must settle near 0.7, where hard labels would drive it towards 1."""
+    from crilx.train.augment import AugmentConfig
+    from crilx.train.policy_trainer import PolicyTrainer
+    from crilx.trajectories import Trajectories
+
+    torch.manual_seed(0)
+    policy = torch.nn.Sequential(torch.nn.Flatten(), torch.nn.Linear(3 * 64 * 64, 7))
+    frames = np.random.default_rng(0).integers(0, 255, (16, 64, 64, 3), dtype=np.uint8)
+    q = np.zeros((16, 7), np.float32)
+    q[:, 1], q[:, 2] = 0.7, 0.3
+    data = Trajectories.from_episodes([(frames, np.ones(16, np.int64), q)], 0, replayed=True)
+    off = AugmentConfig(erasing_p=0.0, jitter=0.0, noise_std=0.0, blur_p=0.0)
+    PolicyTrainer(policy, 1e-2, off, torch.device("cpu"), seed=0).fit(data, 300, 16)
+    with torch.no_grad():
+        p = policy(torch.from_numpy(frames).permute(0, 3, 1, 2).float() / 127.5 - 1).softmax(1).mean(0)
+    assert abs(float(p[1]) - 0.7) < 0.08 and abs(float(p[2]) - 0.3) < 0.08
+
+
+def test_cril_runs_with_soft_labels(tmp_path):
+    out = run_tiny(tmp_path, "cril", "replay.soft_labels=true")
+    assert out["replay_stats"][1]["replay_episodes"] == 3

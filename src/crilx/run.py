@@ -65,6 +65,7 @@ NEUTRAL_SETTINGS: dict[str, Any] = {
     "train.offline_mix": "balanced",
     "data.env.object_marker": False,
     "replay.episode_factor": 1,
+    "replay.soft_labels": False,
 }
 
 # Settings that only an offline strategy (one stage over several tasks) reads: left out of every other run's digest

@@ -20,6 +20,8 @@ class Trajectories:
     replayed:     True when the data was generated, not recorded
     moves:        (N,) int64, the move executed at each frame where it may differ from the action (labels
                   collected under DART noise), else None: the actions were executed
+    targets:      (N, A) float32, the label of each frame as a distribution over the A actions where a policy gave
+                  it (replay with soft labels; its argmax is `actions`), else None: the one-hot of `actions`
     """
 
     frames: np.ndarray
@@ -28,6 +30,7 @@ class Trajectories:
     task: np.ndarray
     replayed: bool = False
     moves: np.ndarray | None = None
+    targets: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         n = len(self.frames)
@@ -37,6 +40,8 @@ class Trajectories:
             raise ValueError(f"actions must have shape ({n},), got {self.actions.shape}")
         if self.moves is not None and self.moves.shape != (n,):
             raise ValueError(f"moves must have shape ({n},), got {self.moves.shape}")
+        if self.targets is not None and (self.targets.ndim != 2 or len(self.targets) != n):
+            raise ValueError(f"targets must have shape ({n}, actions), got {self.targets.shape}")
         if self.episode_ends.shape != self.task.shape:
             raise ValueError("episode_ends and task must have one entry per episode")
         if len(self.episode_ends) and (
@@ -55,16 +60,19 @@ class Trajectories:
 
     @staticmethod
     def from_episodes(
-        episodes: list[tuple[np.ndarray, np.ndarray]], task: int | list[int], replayed: bool = False
+        episodes: list[tuple[np.ndarray, ...]], task: int | list[int], replayed: bool = False
     ) -> Trajectories:
-        """Join (frames (T, 64, 64, 3), actions (T,)) pairs; `task` is one id for all or one per episode."""
+        """Join (frames (T, 64, 64, 3), actions (T,)) pairs, or (frames, actions, targets (T, A)) triples;
+        `task` is one id for all or one per episode."""
         if not episodes:
             return Trajectories.empty()
         tasks = [task] * len(episodes) if isinstance(task, (int, np.integer)) else list(task)
-        frames = np.concatenate([np.asarray(f, np.uint8) for f, _ in episodes])
-        actions = np.concatenate([np.asarray(a, np.int64) for _, a in episodes])
-        ends = np.cumsum([len(a) for _, a in episodes]).astype(np.int64)
-        return Trajectories(frames, actions, ends, np.asarray(tasks, np.int64), replayed)
+        frames = np.concatenate([np.asarray(e[0], np.uint8) for e in episodes])
+        actions = np.concatenate([np.asarray(e[1], np.int64) for e in episodes])
+        ends = np.cumsum([len(e[1]) for e in episodes]).astype(np.int64)
+        soft = all(len(e) == 3 for e in episodes)
+        targets = np.concatenate([np.asarray(e[2], np.float32) for e in episodes]) if soft else None
+        return Trajectories(frames, actions, ends, np.asarray(tasks, np.int64), replayed, targets=targets)
 
     @staticmethod
     def concat(parts: list[Trajectories]) -> Trajectories:
@@ -73,6 +81,10 @@ class Trajectories:
             return Trajectories.empty()
         offsets = np.cumsum([0] + [p.num_frames for p in parts[:-1]])
         moved = any(p.moves is not None for p in parts)
+        widths = {p.targets.shape[1] for p in parts if p.targets is not None}
+        if len(widths) > 1:
+            raise ValueError(f"soft labels over different numbers of actions: {sorted(widths)}")
+        width = widths.pop() if widths else None
         return Trajectories(
             np.concatenate([p.frames for p in parts]),
             np.concatenate([p.actions for p in parts]),
@@ -80,6 +92,7 @@ class Trajectories:
             np.concatenate([p.task for p in parts]),
             replayed=all(p.replayed for p in parts),
             moves=np.concatenate([p.executed for p in parts]) if moved else None,
+            targets=None if width is None else np.concatenate([p.soft_targets(width) for p in parts]),
         )
 
     # -- views --------------------------------------------------------------
@@ -100,10 +113,16 @@ class Trajectories:
         """(N,) the move executed at each frame: what a transition model must learn from."""
         return self.actions if self.moves is None else self.moves
 
+    def soft_targets(self, num_actions: int) -> np.ndarray:
+        """(N, num_actions) float32: the soft labels where there are any, else the one-hot of the actions."""
+        if self.targets is not None:
+            return self.targets
+        return np.eye(num_actions, dtype=np.float32)[self.actions]
+
     def with_task(self, task: int) -> Trajectories:
         """The same episodes, every one of them labelled task `task`."""
         return Trajectories(self.frames, self.actions, self.episode_ends, np.full(self.num_episodes, task, np.int64),
-                            self.replayed, self.moves)
+                            self.replayed, self.moves, self.targets)
 
     @property
     def lengths(self) -> np.ndarray:
@@ -131,6 +150,7 @@ class Trajectories:
             self.task[ids],
             self.replayed,
             None if self.moves is None else self.moves[index],
+            None if self.targets is None else self.targets[index],
         )
 
     def of_task(self, task: int) -> Trajectories:
@@ -151,5 +171,5 @@ class Trajectories:
         return src, src + 1, self.executed[src]
 
     def nbytes(self) -> int:
-        moves = 0 if self.moves is None else self.moves.nbytes
-        return int(self.frames.nbytes + self.actions.nbytes + self.episode_ends.nbytes + self.task.nbytes + moves)
+        extra = sum(a.nbytes for a in (self.moves, self.targets) if a is not None)
+        return int(self.frames.nbytes + self.actions.nbytes + self.episode_ends.nbytes + self.task.nbytes + extra)

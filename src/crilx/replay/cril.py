@@ -67,13 +67,16 @@ IMAGINATION_ENDS = {"argmax": end_on_argmax, "peak": end_on_peak, "peak_move": e
 @torch.inference_mode()
 def imagine(
     first: np.ndarray, task: int, policy: torch.nn.Module, predictor: Any, cap: int, device: torch.device,
-    end: str = "argmax", min_length: int = 1,
-) -> list[tuple[np.ndarray, np.ndarray]]:
+    end: str = "argmax", min_length: int = 1, soft: bool = False,
+) -> list[tuple[np.ndarray, ...]]:
     """Roll out every first frame at once, the policy choosing each move and the predictor imagining the
     next frame; `end` (a key of IMAGINATION_ENDS) decides where each trajectory ends and whether its last
     action is STOP.
 
-    first: (n, 64, 64, 3) uint8 -> n pairs (frames (T, 64, 64, 3) uint8, actions (T,) int64).
+    first: (n, 64, 64, 3) uint8 -> n pairs (frames (T, 64, 64, 3) uint8, actions (T,) int64); with `soft`,
+    triples that add each frame's label as the policy's distribution (T, NUM_ACTIONS) float32, shaped like the
+    hard label: on a frame the trajectory goes on from, the moves' probabilities renormalised without stop; on
+    a frame it ends with stop, stop alone.
     """
     if end not in IMAGINATION_ENDS:
         raise ValueError(f"imagination end '{end}' is unknown; allowed: {', '.join(IMAGINATION_ENDS)}")
@@ -86,6 +89,7 @@ def imagine(
     frames = torch.zeros((cap, n, 64, 64, 3), dtype=torch.uint8, device=device)
     actions = torch.zeros((cap, n), dtype=torch.long, device=device)
     p_stop = torch.zeros((cap, n), device=device)
+    probs = torch.zeros((cap, n, NUM_ACTIONS), device=device) if soft else None
     said_stop = torch.zeros((cap, n), dtype=torch.bool, device=device)
     alive = torch.ones(n, dtype=torch.bool, device=device)
     moves = torch.as_tensor(MOVES, dtype=torch.float32, device=device)
@@ -94,6 +98,8 @@ def imagine(
         p = policy(x).softmax(1)
         frames[t] = float_to_uint8(x)
         p_stop[t] = p[:, STOP]
+        if probs is not None:
+            probs[t] = p
         said_stop[t] = alive & (p.argmax(1) == STOP)
         choice = p.clone()
         choice[:, STOP] = -1.0
@@ -106,13 +112,25 @@ def imagine(
     policy.train(was)
     f, a = frames.cpu().numpy(), actions.cpu().numpy()
     ln, stops = IMAGINATION_ENDS[end](p_stop.cpu().numpy(), said_stop.cpu().numpy(), min_length)
-    out = []
+    q = None if probs is None else _move_distribution(probs.cpu().numpy())
+    out: list[tuple[np.ndarray, ...]] = []
     for i in range(n):
         acts = a[: ln[i], i].copy()
+        targets = None if q is None else q[: ln[i], i].copy()
         if stops[i]:
             acts[-1] = STOP
-        out.append((f[: ln[i], i], acts))
+            if targets is not None:
+                targets[-1] = np.eye(NUM_ACTIONS, dtype=np.float32)[STOP]
+        out.append((f[: ln[i], i], acts) if targets is None else (f[: ln[i], i], acts, targets))
     return out
+
+
+def _move_distribution(p: np.ndarray) -> np.ndarray:
+    """(..., NUM_ACTIONS) policy probabilities -> the same over the moves alone (stop's mass dropped, renormalised):
+    a frame that an imagined trajectory goes on from is labelled a move, softly as it is labelled hard."""
+    q = p.astype(np.float32).copy()
+    q[..., STOP] = 0.0
+    return q / np.maximum(q.sum(-1, keepdims=True), 1e-12)
 
 
 @REPLAYS.register("cril")
@@ -122,10 +140,12 @@ class CRIL:
     offline = False
 
     def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int, length_margin: float,
-                 imagine_end: str = "argmax", episode_factor: int = 1) -> None:
+                 imagine_end: str = "argmax", episode_factor: int = 1, soft_labels: bool = False) -> None:
         """`episode_factor` k: each earlier task is replayed as k x (the new task's demonstrations) imagined
         trajectories (1: as many as a rehearsal memory holds, the parity rule). The policy's budget stays the same;
-        more first frames only spread that budget over more of the generator's scenes."""
+        more first frames only spread that budget over more of the generator's scenes. `soft_labels`: each imagined
+        frame is labelled with the previous policy's distribution over the moves (distillation), not only its
+        likeliest move, so the new policy is taught how sure the old one was where an imagined frame is ambiguous."""
         self.device = device
         self.generator, self.gen_budget = build_part(cfg, FRAME_GENERATOR, num_tasks, device, seed)
         self.predictor, self.pred_budget = build_part(cfg, PREDICTOR, num_tasks, device, seed + 7,
@@ -137,6 +157,7 @@ class CRIL:
         if int(episode_factor) < 1:
             raise ValueError(f"replay.episode_factor={episode_factor} must be a whole number of at least 1")
         self.episode_factor = int(episode_factor)
+        self.soft_labels = bool(soft_labels)
         self.caps: dict[int, int] = {}  # per learned task: the longest demonstration, the rollout cap
         self.shortest: dict[int, int] = {}  # per learned task: the shortest demonstration
 
@@ -146,7 +167,7 @@ class CRIL:
             first = self.generator.sample(self.episode_factor * ctx.new_episodes, task)
             cap = max(2, int(round(self.caps[task] * self.length_margin)))
             episodes = imagine(first, task, ctx.policy, self.predictor, cap, self.device, self.imagine_end,
-                               min(self.shortest.get(task, 1), cap))
+                               min(self.shortest.get(task, 1), cap), soft=self.soft_labels)
             parts.append(Trajectories.from_episodes(episodes, task, replayed=True))
         replay = Trajectories.concat(parts)
         save_replay_diagnostics(ctx.diag_dir, replay, ctx.task_names)

@@ -127,6 +127,8 @@ class PolicyTrainer(Checkpointed):
         """
         frames = frames_to_device(np.asarray(data.frames), self.device)
         actions = torch.from_numpy(np.asarray(data.actions)).to(self.device)
+        if data.targets is not None:  # soft labels: cross-entropy against each frame's distribution
+            actions = torch.from_numpy(np.asarray(data.targets, np.float32)).to(self.device)
         sampler = BalancedSampler(torch.from_numpy(data.frame_task()).to(self.device), self.generator, task_shares)
         self.policy.train()
         losses: list[float] = []
@@ -148,7 +150,8 @@ class PolicyTrainer(Checkpointed):
     def _train_step(
         self, frames: torch.Tensor, actions: torch.Tensor, sampler: BalancedSampler, batch_size: int, step: int
     ) -> dict[str, torch.Tensor] | None:
-        """One cross-entropy update on an augmented, task-balanced batch; None when the guard rolled back."""
+        """One cross-entropy update on an augmented, task-balanced batch; None when the guard rolled back.
+        `actions`: (N,) class indices, or (N, A) label distributions (the same loss against soft targets)."""
         idx = sampler.sample(batch_size)
         x = augment(uint8_to_float(frames[idx]), self.augment_cfg, self.generator)
         loss = self._loss(x, actions[idx])
