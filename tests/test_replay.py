@@ -146,3 +146,17 @@ def test_the_trainer_learns_a_soft_label_not_its_argmax():
 def test_cril_runs_with_soft_labels(tmp_path):
     out = run_tiny(tmp_path, "cril", "replay.soft_labels=true")
     assert out["replay_stats"][1]["replay_episodes"] == 3
+
+
+@pytest.mark.parametrize("method", ["dgr", "tdgr"])
+def test_state_and_trajectory_replay_take_soft_labels_too(tmp_path, method):
+    """dgr and tdgr label their replay with the same previous policy as cril, so the same option is theirs."""
+    from crilx.replay.generative import label_frames, labelled
+
+    frames = np.random.default_rng(0).integers(0, 255, (5, 64, 64, 3), dtype=np.uint8)
+    policy = torch.nn.Sequential(torch.nn.Flatten(), torch.nn.Linear(3 * 64 * 64, 7))
+    actions, q = labelled(policy, frames, torch.device("cpu"), soft=True)
+    assert np.array_equal(actions, label_frames(policy, frames, torch.device("cpu")))
+    assert q.shape == (5, 7) and np.allclose(q.sum(1), 1.0) and np.array_equal(q.argmax(1), actions)
+    out = run_tiny(tmp_path, method, "replay.soft_labels=true")
+    assert out["replay_stats"][1]["replay_frames"] > 0

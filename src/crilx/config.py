@@ -158,8 +158,14 @@ class ReplaySchema:
 
 
 @dataclass
+class TDGRReplaySchema(ReplaySchema):
+    soft_labels: bool = False  # label replayed frames with the previous policy's distribution (distillation)
+
+
+@dataclass
 class DGRReplaySchema(ReplaySchema):
     sample_factor: int | None = MISSING  # null: the framework's parity rule (see crilx.replay.dgr)
+    soft_labels: bool = False  # label replayed frames with the previous policy's distribution (distillation)
 
 
 @dataclass
@@ -261,7 +267,7 @@ class MethodSchema:
 # config group -> option (the yaml file's stem) -> its schema, stored as /schema/<group>/<option>
 GROUP_SCHEMAS: dict[str, dict[str, type]] = {
     "policy": {"cnn": CNNPolicySchema, "coordconv": CNNPolicySchema, "keypoints": KeypointPolicySchema},
-    "replay": {"finetune": ReplaySchema, "rehearsal": ReplaySchema, "joint": ReplaySchema, "tdgr": ReplaySchema,
+    "replay": {"finetune": ReplaySchema, "rehearsal": ReplaySchema, "joint": ReplaySchema, "tdgr": TDGRReplaySchema,
                "dgr": DGRReplaySchema, "cril": CRILReplaySchema},
     "generator": {"wgangp": WGANGPSchema, "vae": VAESchema, "mocogan": MoCoGANSchema},
     "predictor": {"encdec": EncDecSchema, "unet": EncDecSchema},

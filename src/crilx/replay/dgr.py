@@ -19,7 +19,7 @@ import torch
 from crilx.models.registry import FRAME_GENERATOR
 from crilx.replay.base import REPLAYS, StageContext
 from crilx.replay.diagnostics import save_replay_diagnostics
-from crilx.replay.generative import build_part, label_frames
+from crilx.replay.generative import build_part, labelled
 from crilx.trajectories import Trajectories
 
 
@@ -29,8 +29,12 @@ class DGR:
     keeps_real_data = False
     offline = False
 
-    def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int, sample_factor: int | None) -> None:
+    def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int, sample_factor: int | None,
+                 soft_labels: bool = False) -> None:
+        """`soft_labels`: each replayed state carries the previous policy's distribution over the actions as its
+        label (distillation), not only its likeliest action; as cril's option of the same name."""
         self.device = device
+        self.soft_labels = bool(soft_labels)
         self.generator, self.budget = build_part(cfg, FRAME_GENERATOR, num_tasks, device, seed)
         self.sample_factor = None if sample_factor is None else int(sample_factor)
         self.mean_lengths: dict[int, float] = {}  # per learned task: its demonstrations' mean length
@@ -45,9 +49,9 @@ class DGR:
         for task in sorted(self.mean_lengths):
             n = self.images_for(task, ctx.new_episodes)
             frames = self.generator.sample(n, task)
-            actions = label_frames(ctx.policy, frames, self.device)
+            actions, *soft = labelled(ctx.policy, frames, self.device, self.soft_labels)
             parts.append(Trajectories(frames, actions, np.arange(1, n + 1, dtype=np.int64),
-                                      np.full(n, task, np.int64), replayed=True))
+                                      np.full(n, task, np.int64), replayed=True, targets=soft[0] if soft else None))
         replay = Trajectories.concat(parts)
         save_replay_diagnostics(ctx.diag_dir, replay, ctx.task_names)
         return replay

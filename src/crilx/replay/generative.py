@@ -71,3 +71,24 @@ def label_frames(policy: torch.nn.Module, frames: np.ndarray, device: torch.devi
     return torch.cat(out).numpy().astype(np.int64) if out else np.zeros(0, np.int64)
 
 
+@torch.inference_mode()
+def soft_label_frames(policy: torch.nn.Module, frames: np.ndarray, device: torch.device,
+                      batch: int = 512) -> np.ndarray:
+    """(N, 64, 64, 3) uint8 -> (N, A) float32 the policy's action distribution on each frame: the soft label of a
+    replayed state (`replay.soft_labels`), whose argmax is `label_frames`'s."""
+    was = policy.training
+    policy.eval()
+    out = [policy(to_tensor(frames[s : s + batch], device)).softmax(1).float().cpu()
+           for s in range(0, len(frames), batch)]
+    policy.train(was)
+    return torch.cat(out).numpy() if out else np.zeros((0, 0), np.float32)
+
+
+def labelled(policy: torch.nn.Module, frames: np.ndarray, device: torch.device, soft: bool) -> tuple[np.ndarray, ...]:
+    """(actions (N,),) or, with `soft`, (actions, their distributions (N, A)): the labels a replay carries."""
+    if not soft:
+        return (label_frames(policy, frames, device),)
+    q = soft_label_frames(policy, frames, device)
+    return q.argmax(1).astype(np.int64), q
+
+

@@ -15,7 +15,7 @@ import torch
 from crilx.models.registry import TRAJECTORY_GENERATOR
 from crilx.replay.base import REPLAYS, StageContext
 from crilx.replay.diagnostics import save_replay_diagnostics
-from crilx.replay.generative import build_part, label_frames
+from crilx.replay.generative import build_part, labelled
 from crilx.trajectories import Trajectories
 
 
@@ -25,8 +25,11 @@ class TDGR:
     keeps_real_data = False
     offline = False
 
-    def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int) -> None:
+    def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int, soft_labels: bool = False) -> None:
+        """`soft_labels`: every replayed frame carries the previous policy's distribution over the actions as its
+        label (distillation), not only its likeliest action; as cril's option of the same name."""
         self.device = device
+        self.soft_labels = bool(soft_labels)
         self.generator, self.budget = build_part(cfg, TRAJECTORY_GENERATOR, num_tasks, device, seed)
         self.rng = np.random.default_rng(seed)
         self.lengths: dict[int, list[int]] = {}  # per learned task: its demonstrations' lengths
@@ -36,7 +39,7 @@ class TDGR:
         for task in sorted(self.lengths):
             lengths = self.rng.choice(np.asarray(self.lengths[task]), size=ctx.new_episodes)
             clips = self.generator.sample_trajectories(ctx.new_episodes, task, lengths)
-            episodes = [(c, label_frames(ctx.policy, c, self.device)) for c in clips]
+            episodes = [(c, *labelled(ctx.policy, c, self.device, self.soft_labels)) for c in clips]
             parts.append(Trajectories.from_episodes(episodes, task, replayed=True))
         replay = Trajectories.concat(parts)
         save_replay_diagnostics(ctx.diag_dir, replay, ctx.task_names)
