@@ -122,6 +122,8 @@ def test_soft_targets_travel_with_their_frames_and_real_frames_get_one_hot():
     assert np.array_equal(mixed.targets[1:], q)
     assert np.array_equal(mixed.of_task(0).targets, q) and mixed.of_task(1).targets.shape == (1, 7)
     assert Trajectories.concat([real, real]).targets is None  # nothing soft: the container is as it was
+    with pytest.raises(ValueError, match="with and without soft labels"):
+        Trajectories.from_episodes([(f, np.array([1, 0]), q), (f[:1], np.array([3]))], 0)
 
 
 def test_the_trainer_learns_a_soft_label_not_its_argmax():

@@ -70,8 +70,10 @@ class Trajectories:
         frames = np.concatenate([np.asarray(e[0], np.uint8) for e in episodes])
         actions = np.concatenate([np.asarray(e[1], np.int64) for e in episodes])
         ends = np.cumsum([len(e[1]) for e in episodes]).astype(np.int64)
-        soft = all(len(e) == 3 for e in episodes)
-        targets = np.concatenate([np.asarray(e[2], np.float32) for e in episodes]) if soft else None
+        kinds = {len(e) == 3 for e in episodes}
+        if len(kinds) > 1:
+            raise ValueError("episodes with and without soft labels cannot be joined: give every one targets or none")
+        targets = np.concatenate([np.asarray(e[2], np.float32) for e in episodes]) if kinds.pop() else None
         return Trajectories(frames, actions, ends, np.asarray(tasks, np.int64), replayed, targets=targets)
 
     @staticmethod

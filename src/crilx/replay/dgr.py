@@ -49,9 +49,9 @@ class DGR:
         for task in sorted(self.mean_lengths):
             n = self.images_for(task, ctx.new_episodes)
             frames = self.generator.sample(n, task)
-            actions, *soft = labelled(ctx.policy, frames, self.device, self.soft_labels)
+            actions, targets = labelled(ctx.policy, frames, self.device, self.soft_labels)
             parts.append(Trajectories(frames, actions, np.arange(1, n + 1, dtype=np.int64),
-                                      np.full(n, task, np.int64), replayed=True, targets=soft[0] if soft else None))
+                                      np.full(n, task, np.int64), replayed=True, targets=targets))
         replay = Trajectories.concat(parts)
         save_replay_diagnostics(ctx.diag_dir, replay, ctx.task_names)
         return replay

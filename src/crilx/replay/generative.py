@@ -62,33 +62,24 @@ def build_part(
 
 
 @torch.inference_mode()
+def _policy_logits(policy: torch.nn.Module, frames: np.ndarray, device: torch.device, batch: int) -> torch.Tensor:
+    """(N, 64, 64, 3) uint8 -> (N, A) the policy's logits in eval mode, in batches; its mode is restored after."""
+    was = policy.training
+    policy.eval()
+    out = [policy(to_tensor(frames[s : s + batch], device)).cpu() for s in range(0, len(frames), batch)]
+    policy.train(was)
+    return torch.cat(out) if out else torch.zeros((0, 0))
+
+
 def label_frames(policy: torch.nn.Module, frames: np.ndarray, device: torch.device, batch: int = 512) -> np.ndarray:
     """(N, 64, 64, 3) uint8 -> (N,) the policy's greedy actions: how the previous policy labels replayed states."""
-    was = policy.training
-    policy.eval()
-    out = [policy(to_tensor(frames[s : s + batch], device)).argmax(1).cpu() for s in range(0, len(frames), batch)]
-    policy.train(was)
-    return torch.cat(out).numpy().astype(np.int64) if out else np.zeros(0, np.int64)
+    return _policy_logits(policy, frames, device, batch).argmax(1).numpy().astype(np.int64)
 
 
-@torch.inference_mode()
-def soft_label_frames(policy: torch.nn.Module, frames: np.ndarray, device: torch.device,
-                      batch: int = 512) -> np.ndarray:
-    """(N, 64, 64, 3) uint8 -> (N, A) float32 the policy's action distribution on each frame: the soft label of a
-    replayed state (`replay.soft_labels`), whose argmax is `label_frames`'s."""
-    was = policy.training
-    policy.eval()
-    out = [policy(to_tensor(frames[s : s + batch], device)).softmax(1).float().cpu()
-           for s in range(0, len(frames), batch)]
-    policy.train(was)
-    return torch.cat(out).numpy() if out else np.zeros((0, 0), np.float32)
-
-
-def labelled(policy: torch.nn.Module, frames: np.ndarray, device: torch.device, soft: bool) -> tuple[np.ndarray, ...]:
-    """(actions (N,),) or, with `soft`, (actions, their distributions (N, A)): the labels a replay carries."""
-    if not soft:
-        return (label_frames(policy, frames, device),)
-    q = soft_label_frames(policy, frames, device)
-    return q.argmax(1).astype(np.int64), q
-
-
+def labelled(policy: torch.nn.Module, frames: np.ndarray, device: torch.device, soft: bool,
+             batch: int = 512) -> tuple[np.ndarray, np.ndarray | None]:
+    """(the policy's greedy actions (N,), and with `soft` its action distributions (N, A) float32, else None): the
+    labels a replayed state carries (`replay.soft_labels`); the distribution's argmax is the action."""
+    logits = _policy_logits(policy, frames, device, batch)
+    actions = logits.argmax(1).numpy().astype(np.int64)
+    return actions, (logits.softmax(1).float().numpy() if soft else None)

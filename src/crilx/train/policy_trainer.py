@@ -126,9 +126,9 @@ class PolicyTrainer(Checkpointed):
         `loss` (the last), `steps`, `seconds`, `samples_per_s` and `recoveries`.
         """
         frames = frames_to_device(np.asarray(data.frames), self.device)
-        actions = torch.from_numpy(np.asarray(data.actions)).to(self.device)
-        if data.targets is not None:  # soft labels: cross-entropy against each frame's distribution
-            actions = torch.from_numpy(np.asarray(data.targets, np.float32)).to(self.device)
+        # class indices, or (N, A) distributions where the data carries soft labels: the same cross-entropy
+        labels = np.asarray(data.actions) if data.targets is None else np.asarray(data.targets, np.float32)
+        actions = torch.from_numpy(labels).to(self.device)
         sampler = BalancedSampler(torch.from_numpy(data.frame_task()).to(self.device), self.generator, task_shares)
         self.policy.train()
         losses: list[float] = []
