@@ -58,6 +58,15 @@ def test_presets_set_budgets_that_components_read():
     assert {compose_config([f"+method={m}"]).generator.task_bias_modes for m in ("cril", "dgr", "tdgr")} == {1}
     assert {compose_config([f"+method={m}", "budget.gan_task_bias_modes=3"]).generator.task_bias_modes
             for m in ("cril", "dgr", "tdgr")} == {3}
+    # soft replay labels are one rule for the three strategies that label their replay with the previous policy
+    assert {compose_config([f"+method={m}", "budget.soft_labels=true", "preset=paper"]).replay.soft_labels
+            for m in ("cril", "cril_vae", "dgr", "tdgr")} == {True}
+    assert compose_config(["+method=dgr", "budget.soft_labels=true", "replay.soft_labels=false"]).replay.soft_labels is False
+    # the predictor's skips: a budget knob on the paper's predictor; the unet option has them whatever it says
+    for m in ("cril", "cril_vae"):
+        assert compose_config([f"+method={m}", "budget.predictor_skips=true"]).predictor.skips is True
+        assert compose_config([f"+method={m}", "preset=paper"]).predictor.skips is False
+        assert compose_config([f"+method={m}", "predictor=unet", "preset=paper"]).predictor.skips is True
     assert (smoke.predictor.rollout_steps, paper.predictor.rollout_steps) == (4, 1)  # the paper's single transitions
 
 

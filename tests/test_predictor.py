@@ -173,6 +173,23 @@ def test_unet_decoder_reads_the_encoder_levels():
     assert sum(p.numel() for p in unet.parameters()) > sum(p.numel() for p in paper.parameters())
 
 
+def test_encdec_with_skips_is_the_unet_and_the_unet_keeps_its_skips():
+    """`budget.predictor_skips` gives the paper's predictor the U-Net's skips: the same net, weight for weight, and
+    the same training; the unet option cannot be built without them."""
+    unet, skipped = _build(name="unet"), _build(skips=True)
+    assert skipped.net.skips and skipped.name == "encdec"
+    a, b = unet.net.state_dict(), skipped.net.state_dict()
+    assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+    data = _moving_square(4, 6, seed=0)
+    unet.fit(data, steps=2, batch_size=4)
+    skipped.fit(data, steps=2, batch_size=4)
+    a, b = unet.net.state_dict(), skipped.net.state_dict()
+    assert all(torch.equal(a[k], b[k]) for k in a)
+    assert not _build(skips=False).net.skips and not _build().net.skips
+    with pytest.raises(ValueError, match="always has its skip connections"):
+        _build(name="unet", skips=False)
+
+
 def _fixed_dot(episodes: int, length: int, seed: int) -> Trajectories:
     """The moving square with a still grey dot in a corner it never covers: what does not move in a scene."""
     trajs = _moving_square(episodes, length, seed)

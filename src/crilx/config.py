@@ -78,6 +78,8 @@ class BudgetSchema:
     predictor_width: int = 64
     predictor_rollout_steps: int = 1
     predictor_anchor: bool = False
+    predictor_skips: bool = False
+    soft_labels: bool = False
     imagine_end: str = "argmax"
     scale: float = 1.0
     replay_steps_per: str = "stage"
@@ -235,6 +237,7 @@ class EncDecSchema(FitSchema):
     input_noise: float = 0.0
     rollout_steps: int = 1
     anchor: bool = False
+    skips: bool = False
     motion_weight: float = 0.0
     from_first: bool = False
 

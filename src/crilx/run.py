@@ -66,6 +66,9 @@ NEUTRAL_SETTINGS: dict[str, Any] = {
     "data.env.object_marker": False,
     "replay.episode_factor": 1,
     "replay.soft_labels": False,
+    "budget.soft_labels": False,
+    "budget.predictor_skips": False,
+    "predictor.skips": False,
 }
 
 # Settings that only an offline strategy (one stage over several tasks) reads: left out of every other run's digest

@@ -67,6 +67,10 @@ budget:
                               # fed back (crilx.models.predictor); 1: single transitions, the paper's
   predictor_anchor: false  # the predictor also reads each episode's first frame and blends it back in where nothing
                            # moves (crilx.models.predictor); false: the paper's
+  predictor_skips: false  # U-Net skip connections in the paper's predictor (predictor=unet is the same with them
+                          # always on; crilx.models.predictor); false: the paper's
+  soft_labels: false    # cril, dgr and tdgr label their replay with the previous policy's distribution over the moves,
+                        # not its likeliest one (distillation; the replay group's soft_labels); false: the paper's
   imagine_end: argmax   # where cril's imagined trajectories end: argmax (the paper's: the first frame the policy
                         # says stop on, else the cap), peak (else where p(stop) peaks, labelled stop) or
                         # peak_move (ends there too, stop only where said; crilx.replay.cril)

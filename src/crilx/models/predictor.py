@@ -59,7 +59,9 @@ Registered beside it, `unet`: the same encoder and decoder with skip connections
 also reading the encoder's features at its resolution. Through the 64-d code alone the decoder must redraw the
 arm's outline from a summary of the whole frame, and at a move's shift of a third of a pixel the arm smears
 and fades within 20 predicted steps (`experiments/replay/README.md`, section 8); with the skips the outline is
-at hand at every scale and the code has only to say where it moves.
+at hand at every scale and the code has only to say where it moves. The same net is `encdec` with `skips=True`,
+so that a preset can give the paper's predictor its skips (`budget.predictor_skips`) without a method file
+naming another predictor.
 
 Weights start from PyTorch's default initialisation, not DCGAN's N(0, 0.02): that
 one is tuned for adversarial training, and a regression from so small weights
@@ -208,6 +210,7 @@ class EncDecPredictor(Checkpointed):
         input_noise: float = 0.0,  # std of Gaussian noise on training inputs (module docstring)
         rollout_steps: int = 1,  # predictions chained per training sequence (module docstring)
         anchor: bool = False,  # the first frame blended back in where nothing moves (module docstring)
+        skips: bool | None = None,  # U-Net skip connections (module docstring); None: the class's
         motion_weight: float = 0.0,  # extra weight on the pixels that move (module docstring)
         from_first: bool = False,  # every frame drawn from the first one and the net move (module docstring)
         eval_batch: int = 256,  # open-loop rollouts
@@ -223,6 +226,9 @@ class EncDecPredictor(Checkpointed):
         if not float(motion_weight) >= 0:
             raise ValueError(f"predictor motion_weight must be 0 or more, got {motion_weight}")
         self.motion_weight = float(motion_weight)
+        if skips is not None and type(self).skips and not skips:
+            raise ValueError(f"the {self.name} predictor always has its skip connections; skips=false is encdec")
+        self.skips = bool(self.skips if skips is None else skips)
         self.net = seeded(
             seed, lambda: EncoderDecoder(num_tasks, num_actions, base_channels, code_dim, embed_dim, norm, residual, self.skips,
                                          bool(anchor), bool(from_first))

@@ -6,3 +6,4 @@ defaults:
   - _self_
 
 name: unet
+skips: true

@@ -7,4 +7,4 @@ name: cril
 length_margin: 1.0      # rollout cap = margin x the task's longest demonstration
 imagine_end: ${budget.imagine_end}   # where an imagined trajectory ends (crilx.replay.cril.IMAGINATION_ENDS)
 episode_factor: 1       # imagined trajectories per earlier task = factor x the new task's demonstrations (1: parity)
-soft_labels: false      # imagined frames labelled with the previous policy's distribution over moves, not its argmax
+soft_labels: ${budget.soft_labels}      # imagined frames labelled with the previous policy's distribution over moves, not its argmax

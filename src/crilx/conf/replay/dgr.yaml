@@ -8,4 +8,4 @@ name: dgr
 # i.e. new-task demonstrations x that task's mean demonstration length. An integer k replays k images per
 # new-task demonstration instead; the paper's setting is 10 (`replay.sample_factor=10`).
 sample_factor: null
-soft_labels: false     # label replayed states with the previous policy's distribution over the actions (distillation)
+soft_labels: ${budget.soft_labels}     # label replayed states with the previous policy's distribution over the actions (distillation)

@@ -4,4 +4,4 @@ defaults:
   - _self_
 
 name: tdgr
-soft_labels: false     # label replayed frames with the previous policy's distribution over the actions (distillation)
+soft_labels: ${budget.soft_labels}     # label replayed frames with the previous policy's distribution over the actions (distillation)
