@@ -54,8 +54,17 @@ def test_presets_set_budgets_that_components_read():
     assert smoke.generator.task_bias and not paper.generator.task_bias
     assert compose_config(["+method=tdgr"]).generator.task_bias
     assert compose_config(["+method=dgr", "preset=paper"]).generator.task_bias is False
-    # the number of bias images is one budget rule too: every GAN generator reads it, one image by default
-    assert {compose_config([f"+method={m}"]).generator.task_bias_modes for m in ("cril", "dgr", "tdgr")} == {1}
+    # the number of bias images is one budget rule too: every GAN generator reads it, one image by default (the
+    # paper preset leaves it there), four in the quick preset
+    assert {compose_config([f"+method={m}", "preset=smoke"]).generator.task_bias_modes
+            for m in ("cril", "dgr", "tdgr")} == {1}
+    assert {compose_config([f"+method={m}"]).generator.task_bias_modes for m in ("cril", "dgr", "tdgr")} == {4}
+    # the quick preset's replay rules reach every method they apply to alike
+    quick = {m: compose_config([f"+method={m}"]) for m in ("cril", "cril_vae", "dgr", "tdgr")}
+    assert {c.replay.soft_labels for c in quick.values()} == {True}
+    assert {quick[m].predictor.skips for m in ("cril", "cril_vae")} == {True}
+    assert {quick[m].predictor.steps for m in ("cril", "cril_vae")} == {1000}
+    assert paper.replay.soft_labels is False and paper.predictor.skips is False
     assert {compose_config([f"+method={m}", "budget.gan_task_bias_modes=3"]).generator.task_bias_modes
             for m in ("cril", "dgr", "tdgr")} == {3}
     # soft replay labels are one rule for the three strategies that label their replay with the previous policy

@@ -29,14 +29,19 @@ train:
 budget:
   generator_steps: 200
   generator_batch: 32
-  predictor_steps: 200
+  predictor_steps: 1000  # 200 leave the imagined arm off the real one where reach's last moves are decided: cril
+                         # 0.693 -> PRED1000 success (experiments/replay/README.md, section 14)
   predictor_batch: 32
   video_clip: 16
   gan_width: 32
   gan_task_bias: true   # 200 critic steps draw noise without it (experiments/replay/README.md)
+  gan_task_bias_modes: 4  # four bias images a task: one draws reach's first frames without a goal (section 10, 12)
   predictor_width: 32
+  predictor_skips: true        # the U-Net's skips keep the arm whole through a rollout (section 9)
   predictor_rollout_steps: 4   # 20-step open-loop error below copying (experiments/replay/README.md)
   imagine_end: peak   # imagined trajectories end where p(stop) peaks (experiments/replay/README.md)
+  soft_labels: true   # replay labelled with the previous policy's distribution: cril +0.104 paired (section 13);
+                      # dgr and tdgr by the same rule
 eval:
   episodes: 10          # after tasks 1 and 2
   final_episodes: 30    # after the last task: the headline figures
