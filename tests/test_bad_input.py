@@ -41,8 +41,10 @@ BAD = [
      "generator.batch_std=std is unknown for generator=wgangp; allowed: none, mean, features"),
     (["+method=cril", "generator.task_bias_modes=0"], "generator.task_bias_modes=0 is invalid; allowed: 1, or K > 1"),
     (["+method=tdgr", "budget.gan_task_bias_modes=0"], "budget.gan_task_bias_modes=0 is invalid; allowed: 1, or K > 1"),
-    (["+method=cril", "budget.gan_task_bias=false", "generator.task_bias_modes=4"],
+    (["+method=cril", "budget.gan_task_bias=false", "budget.gan_task_bias_modes=1", "generator.task_bias_modes=4"],
      "generator.task_bias_modes=4 is invalid; allowed: 1, or K > 1 with generator.task_bias=true"),
+    (["+method=dgr", "budget.gan_task_bias=false"],  # the quick preset's four bias images need the bias
+     "budget.gan_task_bias_modes=4 is invalid; allowed: 1, or K > 1 with budget.gan_task_bias=true"),
     (["+method=cril", "generator.conditioning=concat"],
      "generator.conditioning=concat is unknown for generator=wgangp; allowed: projection, planes"),
     (["+method=dgr", "budget.replay_steps_per=epoch"], "budget.replay_steps_per=epoch is unknown; allowed: stage, task"),

@@ -133,14 +133,15 @@ def test_a_setting_added_later_leaves_a_runs_identity_alone_at_its_neutral_value
     from crilx.run import NEUTRAL_SETTINGS, config_digest
 
     cfg = tiny_config(tmp_path, "cril")
-    older = OmegaConf.create(OmegaConf.to_container(cfg))
+    older = OmegaConf.create(OmegaConf.to_container(cfg, resolve=True))  # settings read through others' keys too
     with open_dict(older):
         for key in NEUTRAL_SETTINGS:
             group, _, name = key.rpartition(".")
             assert OmegaConf.select(older, key) == NEUTRAL_SETTINGS[key]  # the defaults are the neutral values
             del OmegaConf.select(older, group)[name]
     assert config_digest(older) == config_digest(cfg)
-    for change in ("predictor.from_first=true", "predictor.motion_weight=1.0", "data.env.object_marker=true"):
+    for change in ("predictor.from_first=true", "predictor.motion_weight=1.0", "data.env.object_marker=true",
+                   "budget.soft_labels=true", "budget.predictor_skips=true"):
         assert config_digest(tiny_config(tmp_path, "cril", change)) != config_digest(cfg), change
     joint = tiny_config(tmp_path, "joint")
     assert config_digest(tiny_config(tmp_path, "joint", "train.offline_mix=sequential")) != config_digest(joint)
