@@ -1,11 +1,12 @@
 # @package _global_
 # The default: 3 tasks, 20 training demonstrations each, budgets sized for the seven-method, five-seed sweep on a
-# 2-core CPU (two runs at a time, one torch thread each): 179.7 min measured at cd3087c (AMD EPYC,
-# experiments/quick/NOTES.md); with the goal marker and averaged weights (c4e5696) one seed is 57 run-minutes on an
-# AVX-512 AMD EPYC, an estimated 143 min for five seeds, and about 1.5 times that on an AVX2-only one
-# (experiments/quick_marker/sweep/NOTES.md). Far below the paper's budgets: see preset=paper.
-# The policy's 30 epochs (about 900-1100 updates a task) come from the measured curve of single-task success
-# against epochs in experiments/ceiling/.
+# 2-core CPU (two runs at a time, one torch thread each). Until fb4bb1d one seed was 57 run-minutes on an AVX-512
+# AMD EPYC (about 143 min for five seeds) and about 1.5 times that on an AVX2-only one (about 215 min;
+# experiments/quick_marker/sweep/NOTES.md); the replay settings below (four bias images, the predictor's skips, soft
+# labels, 1000 predictor steps) add about 9 minutes to each cril and cril_vae run: about 236 min for five seeds on
+# the AVX2-only machine, over the 3-hour aim (experiments/quick_replay/NOTES.md). Far below the paper's budgets:
+# see preset=paper. The policy's 30 epochs (about 900-1100 updates a task) come from the measured curve of
+# single-task success against epochs in experiments/ceiling/.
 preset:
   name: quick
 task_sequence:
@@ -29,8 +30,9 @@ train:
 budget:
   generator_steps: 200
   generator_batch: 32
-  predictor_steps: 1000  # 200 leave the imagined arm off the real one where reach's last moves are decided: cril
-                         # 0.693 -> PRED1000 success (experiments/replay/README.md, section 14)
+  predictor_steps: 1000  # at 200 the imagined arm strays from the real one where reach's last moves are decided:
+                         # cril 0.693 -> 0.816 success, reach 0.22 -> 0.45, five seeds, AVX2 AMD EPYC
+                         # (experiments/replay/README.md, section 14); about 9 more minutes a cril run
   predictor_batch: 32
   video_clip: 16
   gan_width: 32
