@@ -62,15 +62,15 @@ class Trajectories:
     def from_episodes(
         episodes: list[tuple[np.ndarray, ...]], task: int | list[int], replayed: bool = False
     ) -> Trajectories:
-        """Join (frames (T, 64, 64, 3), actions (T,)) pairs, or (frames, actions, targets (T, A)) triples;
-        `task` is one id for all or one per episode."""
+        """Join (frames (T, 64, 64, 3), actions (T,)) pairs, or (frames, actions, targets (T, A) or None) triples
+        (None: hard labels, as a pair); `task` is one id for all or one per episode."""
         if not episodes:
             return Trajectories.empty()
         tasks = [task] * len(episodes) if isinstance(task, (int, np.integer)) else list(task)
         frames = np.concatenate([np.asarray(e[0], np.uint8) for e in episodes])
         actions = np.concatenate([np.asarray(e[1], np.int64) for e in episodes])
         ends = np.cumsum([len(e[1]) for e in episodes]).astype(np.int64)
-        kinds = {len(e) == 3 for e in episodes}
+        kinds = {len(e) == 3 and e[2] is not None for e in episodes}
         if len(kinds) > 1:
             raise ValueError("episodes with and without soft labels cannot be joined: give every one targets or none")
         targets = np.concatenate([np.asarray(e[2], np.float32) for e in episodes]) if kinds.pop() else None

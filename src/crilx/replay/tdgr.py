@@ -39,7 +39,7 @@ class TDGR:
         for task in sorted(self.lengths):
             lengths = self.rng.choice(np.asarray(self.lengths[task]), size=ctx.new_episodes)
             clips = self.generator.sample_trajectories(ctx.new_episodes, task, lengths)
-            episodes = [_episode(c, *labelled(ctx.policy, c, self.device, self.soft_labels)) for c in clips]
+            episodes = [(c, *labelled(ctx.policy, c, self.device, self.soft_labels)) for c in clips]
             parts.append(Trajectories.from_episodes(episodes, task, replayed=True))
         replay = Trajectories.concat(parts)
         save_replay_diagnostics(ctx.diag_dir, replay, ctx.task_names)
@@ -66,7 +66,3 @@ class TDGR:
     def memory_bytes(self) -> int:
         return int(self.generator.memory_bytes())
 
-
-def _episode(frames: np.ndarray, actions: np.ndarray, targets: np.ndarray | None) -> tuple[np.ndarray, ...]:
-    """The (frames, actions) pair `Trajectories.from_episodes` takes, or its triple with soft labels."""
-    return (frames, actions) if targets is None else (frames, actions, targets)
