@@ -149,8 +149,7 @@ def _write_tables(out: Path, data: ReportData) -> list[Path]:
             extra = _success_intervals(data) if metric == "success" else ""
             written += _write_table(out, metric, table, extra)
     by_method = _used_runs(data)
-    written.append(atomic_write_text(out / "headline.md", "# Headline: after the last task\n\n"
-                                     + readouts.headline(_continual_first(by_method))))
+    written.append(atomic_write_text(out / "headline.md", "# Headline: after the last task\n\n" + headline(data)))
     written.append(atomic_write_text(out / "budget.md", "# What each method spent\n\n"
                                      + readouts.budget_table(by_method)))
     memory = readouts.memory_table(by_method, data.tasks)
@@ -166,6 +165,12 @@ def _write_tables(out: Path, data: ReportData) -> list[Path]:
         written.append(atomic_write_text(out / "end_reasons.md", "# Why closed-loop episodes ended\n\n"
                                          + readouts.end_reasons(by_method, data.tasks)))
     return written
+
+
+def headline(data: ReportData) -> str:
+    """The headline table (final success and accuracy, with intervals and ratios to rehearsal) that headline.md
+    and a README's results block hold: one function, so that a test can rebuild a committed block from its record."""
+    return readouts.headline(_continual_first(_used_runs(data)))
 
 
 def _fidelity_series(data: ReportData) -> dict[str, dict[str, list[tuple[int, float]]]]:
