@@ -3,8 +3,9 @@
 # 2-core CPU (two runs at a time, one torch thread each). Until fb4bb1d one seed was 57 run-minutes on an AVX-512
 # AMD EPYC (about 143 min for five seeds) and about 1.5 times that on an AVX2-only one (about 215 min;
 # experiments/quick_marker/sweep/NOTES.md); the replay settings below (four bias images, the predictor's skips, soft
-# labels, 1000 predictor steps) add about 9 minutes to each cril and cril_vae run: about 236 min for five seeds on
-# the AVX2-only machine, over the 3-hour aim (experiments/quick_replay/NOTES.md). Far below the paper's budgets:
+# labels, 1000 predictor steps) add about 9-12 minutes to each cril and cril_vae run: the five-seed sweep at them
+# took 235-278 min of two lanes on the AVX2-only machine by its runs' recorded walls, over the 3-hour aim
+# (experiments/quick_replay/NOTES.md). Far below the paper's budgets:
 # see preset=paper. The policy's 30 epochs (about 900-1100 updates a task) come from the measured curve of
 # single-task success against epochs in experiments/ceiling/.
 preset:
