@@ -2,20 +2,19 @@
 headline table that the report builds from `experiments/**/NAME/runs`, so a record that lands without its table
 being rebuilt (or a table edited by hand) fails here."""
 
-import re
 from pathlib import Path
 
 import pytest
 
+from crilx.report.blocks import read_blocks
 from crilx.report.build import assemble, headline
 
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
-BLOCK = re.compile(r"<!-- results:(\S+) -->\n(.*?)<!-- /results:\1 -->", re.S)
 
 
 def blocks() -> list[tuple[str, str]]:
-    return BLOCK.findall(README.read_text())
+    return list(read_blocks(README.read_text()).items())
 
 
 def record_of(name: str) -> Path:

@@ -3,6 +3,7 @@ record between `<!-- results:NAME -->` and `<!-- /results:NAME -->`, so no table
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 from crilx.io import atomic_write_text
@@ -10,6 +11,12 @@ from crilx.io import atomic_write_text
 
 def markers(name: str) -> tuple[str, str]:
     return f"<!-- results:{name} -->", f"<!-- /results:{name} -->"
+
+
+def read_blocks(text: str) -> dict[str, str]:
+    """Every block's NAME -> its contents (stripped), in the order they stand."""
+    found = re.findall(r"<!-- results:(\S+) -->\n(.*?)<!-- /results:\1 -->", text, re.S)
+    return {name: body.strip() for name, body in found}
 
 
 def replace_block(text: str, name: str, body: str) -> str:
