@@ -67,3 +67,21 @@ def test_push_pose_puts_the_finger_behind_the_puck() -> None:
     assert (
         pose is not None and pose.axis == 1 and pose.contact[1] + FINGER_OUTER_Y <= 0.65 - expert.object_radius + 1e-9
     )
+
+
+@pytest.mark.parametrize("task", ["coffee-button-v3", "window-open-v3"])
+def test_height_first_experts_make_every_height_move_first_and_alike(task: str) -> None:
+    """The top view shows height only as the gripper's scale, so these experts change height from the fixed start
+    pose, the same number of moves on every reset, before any move across the frame (experts' docstrings)."""
+    env = DiscreteEnv(task, render=False)
+    expert = make_expert(task)
+    try:
+        runs = set()
+        for seed in DEFAULT_SEEDS:
+            moves = [int(a) for a in run_expert(env, expert, seed).actions if a != STOP]
+            height = [i for i, a in enumerate(moves) if a in (5, 6)]  # +z, -z
+            assert height == list(range(len(height))) and height, f"{task} seed {seed}: {moves}"
+            runs.add((len(height), moves[0]))
+        assert len(runs) == 1, f"{task}: the height leg differs between resets: {runs}"
+    finally:
+        env.close()
