@@ -91,6 +91,20 @@ def test_a_finished_run_is_skipped_and_a_killed_one_resumes_to_the_same_result(t
     assert again["timings"]["total"] == resumed["timings"]["total"], "a finished run must not run again"
 
 
+def test_a_finished_run_made_from_other_expert_versions_is_refused_not_skipped(tmp_path):
+    from crilx.run import RunConflictError
+
+    first = run_tiny(tmp_path, "finetune")
+    assert set(first["experts"]) == set(first["tasks"]) and all(first["experts"].values())
+    results = tmp_path / "out" / "finetune" / "results.json"
+    task = first["tasks"][0]
+    results.write_text(json.dumps(dict(first, experts={**first["experts"], task: "0"})))  # an older expert's data
+    with pytest.raises(RunConflictError, match=f"other expert versions \\({task} 0 -> "):
+        run_tiny(tmp_path, "finetune")
+    results.write_text(json.dumps({k: v for k, v in first.items() if k != "experts"}))  # a record from before
+    assert run_tiny(tmp_path, "finetune")["timings"] == first["timings"]  # skipped, as before
+
+
 def test_same_seed_same_metrics_other_seed_other_metrics(tmp_path):
     a = run_tiny(tmp_path / "a", "finetune")
     b = run_tiny(tmp_path / "b", "finetune")

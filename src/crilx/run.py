@@ -145,7 +145,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
 def _train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     results_path = run_dir / "results.json"
     digest = config_digest(cfg)
-    done = _finished(results_path, digest, run_dir)
+    done = _finished(results_path, digest, run_dir, expert_versions(cfg))
     if done is not None:
         return done
 
@@ -172,13 +172,30 @@ def _train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
         parts.logger.finish()
 
 
-def _finished(results_path: Path, digest: str, run_dir: Path) -> dict[str, Any] | None:
-    """A finished run's results (the run is skipped), None to go on; another config's run is refused."""
+def expert_versions(cfg: DictConfig) -> dict[str, str]:
+    """Each task's expert version: what the demonstrations were made by. Not in the config digest (the digests
+    recorded before it would all change), so a finished run's record is checked against it apart."""
+    source = source_of(cfg)
+    out = {}
+    for task in tasks_of(cfg):
+        expert = source.make_expert(str(task))
+        out[str(task)] = str(getattr(expert, "version", "")) if expert is not None else ""
+    return out
+
+
+def _finished(results_path: Path, digest: str, run_dir: Path, experts: dict[str, str]) -> dict[str, Any] | None:
+    """A finished run's results (the run is skipped), None to go on; another config's run, or one whose
+    demonstrations came from other expert versions (where its record names them), is refused."""
     if not results_path.exists():
         return None
     done = json.loads(results_path.read_text())
     if done.get("config_digest") != digest:
         raise RunConflictError(f"{run_dir} holds a run with another config; pick another sweep=NAME or out_root=DIR")
+    changed = sorted(t for t, v in (done.get("experts") or {}).items() if experts.get(t, v) != v)
+    if changed:
+        was = ", ".join(f"{t} {done['experts'][t]} -> {experts[t]}" for t in changed)
+        raise RunConflictError(f"{run_dir} holds a run on demonstrations of other expert versions ({was}); pick "
+                               "another sweep=NAME or out_root=DIR")
     if done.get("status") == "complete":
         log.info("already finished: %s", results_path)
         return done
@@ -263,6 +280,7 @@ def results_of(cfg: DictConfig, parts: RunParts, digest: str, status: str) -> di
         "data_access": parts.stream.ledger_dicts(), "device": str(parts.device), "machine": machine.describe(),
         "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
         "config_digest": digest, "config": OmegaConf.to_container(cfg, resolve=True), "versions": versions(),
+        "experts": expert_versions(cfg),
         "command": " ".join(sys.argv),
     }
 
