@@ -162,3 +162,51 @@ def test_state_and_trajectory_replay_take_soft_labels_too(tmp_path, method):
     assert q.shape == (5, 7) and np.allclose(q.sum(1), 1.0) and np.array_equal(q.argmax(1), actions)
     out = run_tiny(tmp_path, method, "replay.soft_labels=true")
     assert out["replay_stats"][1]["replay_frames"] > 0
+
+
+class _BiasPolicy(torch.nn.Module):
+    """The same logits on every frame: its weights alone say which move it imagines."""
+
+    def __init__(self, move: int) -> None:
+        super().__init__()
+        self.bias = torch.nn.Parameter(torch.zeros(7))
+        with torch.no_grad():
+            self.bias[move] = 5.0
+
+    def forward(self, x):
+        return self.bias.expand(len(x), 7)
+
+
+def test_the_learned_labeller_imagines_a_task_with_the_weights_it_was_learned_with(tmp_path):
+    from crilx.replay.cril import CRIL
+
+    cfg = tiny_config(tmp_path, "cril", "replay.labeller=learned")
+    cril = CRIL(cfg, 2, torch.device("cpu"), 0, 1.0, labeller="learned")
+    then, now = _BiasPolicy(1), _BiasPolicy(2)  # +x when task 0 was learned, -x after a later stage
+    cril.learned[0] = {k: v.clone() for k, v in then.state_dict().items()}
+    first = np.zeros((2, 64, 64, 3), np.uint8)
+    label = lambda policy: imagine(first, 0, policy, _BrightenPredictor(), cap=3, device=torch.device("cpu"))[0][1]
+    assert label(cril._labeller(0, now)).tolist() == [1, 1, 1]  # the kept weights, not the current policy's
+    assert now.bias.argmax().item() == 2  # the current policy is left as it is
+    assert cril._labeller(0, now) is not now
+    cril.labeller = "previous"  # the paper's: the current policy itself
+    assert cril._labeller(0, now) is now
+    with pytest.raises(ValueError, match="replay.labeller=oldest is unknown; allowed: previous, learned"):
+        CRIL(cfg, 2, torch.device("cpu"), 0, 1.0, labeller="oldest")
+
+
+def test_a_cril_run_with_the_learned_labeller_keeps_one_policy_a_replayed_task(tmp_path):
+    previous = run_tiny(tmp_path / "a", "cril")
+    learned = run_tiny(tmp_path / "b", "cril", "replay.labeller=learned")
+    policy_bytes = learned["memory_bytes"] - previous["memory_bytes"]
+    assert policy_bytes > 0  # the weights kept for the first task (the last task is never replayed, none kept)
+    # two tasks: the policy after stage 0 is both the previous and the learned one, so the replay is the same
+    assert learned["replay_stats"][1]["replay_actions"] == previous["replay_stats"][1]["replay_actions"]
+
+
+def test_an_unknown_labeller_is_refused_before_any_work(tmp_path):
+    from crilx.config import ConfigError
+    from crilx.validate import validate
+
+    with pytest.raises(ConfigError, match="replay.labeller=oldest is unknown; allowed: previous, learned"):
+        validate(tiny_config(tmp_path, "cril", "replay.labeller=oldest"))

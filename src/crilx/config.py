@@ -176,6 +176,7 @@ class CRILReplaySchema(ReplaySchema):
     imagine_end: str = MISSING  # a key of crilx.replay.cril.IMAGINATION_ENDS
     episode_factor: int = 1  # imagined trajectories per earlier task: k x the new task's demonstrations
     soft_labels: bool = False  # label imagined frames with the previous policy's distribution (distillation)
+    labeller: str = "previous"  # a value of crilx.replay.cril.LABELLERS: who imagines and labels an earlier task
 
 
 @dataclass

@@ -66,6 +66,7 @@ NEUTRAL_SETTINGS: dict[str, Any] = {
     "data.env.object_marker": False,
     "replay.episode_factor": 1,
     "replay.soft_labels": False,
+    "replay.labeller": "previous",
     "budget.soft_labels": False,
     "budget.predictor_skips": False,
     "predictor.skips": False,

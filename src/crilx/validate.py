@@ -71,7 +71,7 @@ def check_settings(cfg: DictConfig) -> None:
         raise ConfigError(f"train.weight_average={average} is invalid; allowed: a decay in [0, 1) (0: off)")
     if not cfg.budget.scale > 0:
         raise ConfigError(f"budget.scale={cfg.budget.scale} is invalid; allowed: a number > 0 (1: the preset's budgets)")
-    from crilx.replay.cril import IMAGINATION_ENDS
+    from crilx.replay.cril import IMAGINATION_ENDS, LABELLERS
     from crilx.replay.generative import STEP_RULES
 
     if cfg.budget.replay_steps_per not in STEP_RULES:
@@ -107,6 +107,9 @@ def check_settings(cfg: DictConfig) -> None:
     if factor is not None and not (isinstance(factor, int) and factor >= 1):
         raise ConfigError(f"replay.episode_factor={factor} is invalid; allowed: a whole number >= 1 (1: as many "
                           "imagined trajectories per earlier task as the new task has demonstrations)")
+    labeller = (cfg.get("replay") or {}).get("labeller")
+    if labeller is not None and labeller not in LABELLERS:
+        raise ConfigError(f"replay.labeller={labeller} is unknown; allowed: {', '.join(LABELLERS)}")
     tau = cfg.eval.get("stop_threshold")
     if tau is not None and not 0.0 < tau <= 1.0:
         raise ConfigError(f"eval.stop_threshold={tau} is invalid; allowed: a probability in (0, 1], or null (argmax)")

@@ -7,6 +7,7 @@ imagines the next frame, until the policy says stop or the task's length cap.
 
 from __future__ import annotations
 
+import copy
 from typing import Any
 
 import numpy as np
@@ -62,6 +63,11 @@ def end_on_peak_move(p_stop: np.ndarray, said_stop: np.ndarray, min_length: int)
 
 
 IMAGINATION_ENDS = {"argmax": end_on_argmax, "peak": end_on_peak, "peak_move": end_on_peak_move}
+
+# who drives and labels an earlier task's imagined trajectories: "previous", the policy after the last stage (the
+# paper's: one policy, relabelling every earlier task each stage), or "learned", the policy as it stood when that
+# task was learned (a copy of its weights kept a task), so that a task's labels are not handed down through replay
+LABELLERS = ("previous", "learned")
 
 
 @torch.inference_mode()
@@ -140,12 +146,16 @@ class CRIL:
     offline = False
 
     def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int, length_margin: float,
-                 imagine_end: str = "argmax", episode_factor: int = 1, soft_labels: bool = False) -> None:
+                 imagine_end: str = "argmax", episode_factor: int = 1, soft_labels: bool = False,
+                 labeller: str = "previous") -> None:
         """`episode_factor` k: each earlier task is replayed as k x (the new task's demonstrations) imagined
         trajectories (1: as many as a rehearsal memory holds, the parity rule). The policy's budget stays the same;
         more first frames only spread that budget over more of the generator's scenes. `soft_labels`: each imagined
         frame is labelled with the previous policy's distribution over the moves (distillation), not only its
-        likeliest move, so the new policy is taught how sure the old one was where an imagined frame is ambiguous."""
+        likeliest move, so the new policy is taught how sure the old one was where an imagined frame is ambiguous.
+        `labeller` (one of LABELLERS): with "learned", each earlier task is imagined and labelled by the policy as
+        it was when that task was learned, its one real stage, instead of by a policy that has since learned it
+        again from replay only."""
         self.device = device
         self.generator, self.gen_budget = build_part(cfg, FRAME_GENERATOR, num_tasks, device, seed)
         self.predictor, self.pred_budget = build_part(cfg, PREDICTOR, num_tasks, device, seed + 7,
@@ -158,6 +168,10 @@ class CRIL:
             raise ValueError(f"replay.episode_factor={episode_factor} must be a whole number of at least 1")
         self.episode_factor = int(episode_factor)
         self.soft_labels = bool(soft_labels)
+        if labeller not in LABELLERS:
+            raise ValueError(f"replay.labeller={labeller} is unknown; allowed: {', '.join(LABELLERS)}")
+        self.labeller = labeller
+        self.learned: dict[int, dict[str, torch.Tensor]] = {}  # labeller=learned: per task, the policy's weights
         self.caps: dict[int, int] = {}  # per learned task: the longest demonstration, the rollout cap
         self.shortest: dict[int, int] = {}  # per learned task: the shortest demonstration
 
@@ -166,17 +180,29 @@ class CRIL:
         for task in sorted(self.caps):
             first = self.generator.sample(self.episode_factor * ctx.new_episodes, task)
             cap = max(2, int(round(self.caps[task] * self.length_margin)))
-            episodes = imagine(first, task, ctx.policy, self.predictor, cap, self.device, self.imagine_end,
+            episodes = imagine(first, task, self._labeller(task, ctx.policy), self.predictor, cap, self.device,
+                               self.imagine_end,
                                min(self.shortest.get(task, 1), cap), soft=self.soft_labels)
             parts.append(Trajectories.from_episodes(episodes, task, replayed=True))
         replay = Trajectories.concat(parts)
         save_replay_diagnostics(ctx.diag_dir, replay, ctx.task_names)
         return replay
 
+    def _labeller(self, task: int, policy: torch.nn.Module) -> torch.nn.Module:
+        """The policy that imagines and labels `task`: the current one, or a copy set to the weights it had when
+        `task` was learned."""
+        if self.labeller == "previous":
+            return policy
+        kept = copy.deepcopy(policy)
+        kept.load_state_dict(self.learned[task])
+        return kept
+
     def after_task(self, ctx: StageContext, real: Trajectories, mixed: Trajectories) -> dict[str, dict]:
         for task in ctx.tasks:
             lengths = real.of_task(task).lengths
             self.caps[task], self.shortest[task] = int(lengths.max()), int(lengths.min())
+            if self.labeller == "learned" and not ctx.last:
+                self.learned[task] = {k: v.detach().cpu().clone() for k, v in ctx.policy.state_dict().items()}
         if ctx.last:
             return {}  # nothing is replayed after the last task; training now would only cost time
         g = self.generator.fit(mixed.first_frames(), mixed.task, self.gen_budget.steps_for(ctx.held),
@@ -192,16 +218,18 @@ class CRIL:
 
     def state_dict(self) -> dict[str, Any]:
         return {"generator": self.generator.state_dict(), "predictor": self.predictor.state_dict(),
-                "caps": dict(self.caps), "shortest": dict(self.shortest)}
+                "caps": dict(self.caps), "shortest": dict(self.shortest), "learned": dict(self.learned)}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.generator.load_state_dict(state["generator"])
         self.predictor.load_state_dict(state["predictor"])
         self.caps = {int(k): int(v) for k, v in state["caps"].items()}
         self.shortest = {int(k): int(v) for k, v in state.get("shortest", {}).items()}
+        self.learned = {int(k): v for k, v in state.get("learned", {}).items()}
 
     def memory_bytes(self) -> int:
-        return int(self.generator.memory_bytes() + self.predictor.memory_bytes())
+        kept = sum(t.numel() * t.element_size() for w in self.learned.values() for t in w.values())
+        return int(self.generator.memory_bytes() + self.predictor.memory_bytes() + kept)
 
 
 def _flat(d: dict, prefix: str = "") -> dict:
