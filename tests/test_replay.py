@@ -185,7 +185,10 @@ def test_the_learned_labeller_imagines_a_task_with_the_weights_it_was_learned_wi
     then, now = _BiasPolicy(1), _BiasPolicy(2)  # +x when task 0 was learned, -x after a later stage
     cril.learned[0] = {k: v.clone() for k, v in then.state_dict().items()}
     first = np.zeros((2, 64, 64, 3), np.uint8)
-    label = lambda policy: imagine(first, 0, policy, _BrightenPredictor(), cap=3, device=torch.device("cpu"))[0][1]
+
+    def label(policy):
+        return imagine(first, 0, policy, _BrightenPredictor(), cap=3, device=torch.device("cpu"))[0][1]
+
     assert label(cril._labeller(0, now)).tolist() == [1, 1, 1]  # the kept weights, not the current policy's
     assert now.bias.argmax().item() == 2  # the current policy is left as it is
     assert cril._labeller(0, now) is not now

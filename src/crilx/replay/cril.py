@@ -181,8 +181,7 @@ class CRIL:
             first = self.generator.sample(self.episode_factor * ctx.new_episodes, task)
             cap = max(2, int(round(self.caps[task] * self.length_margin)))
             episodes = imagine(first, task, self._labeller(task, ctx.policy), self.predictor, cap, self.device,
-                               self.imagine_end,
-                               min(self.shortest.get(task, 1), cap), soft=self.soft_labels)
+                               self.imagine_end, min(self.shortest.get(task, 1), cap), soft=self.soft_labels)
             parts.append(Trajectories.from_episodes(episodes, task, replayed=True))
         replay = Trajectories.concat(parts)
         save_replay_diagnostics(ctx.diag_dir, replay, ctx.task_names)
