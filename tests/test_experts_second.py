@@ -7,7 +7,7 @@ import pytest
 
 from crilx.experts.base import known_tasks, make_expert, run_expert, step_cap
 from crilx.experts.tasks.push import FINGER_INNER_Y, FINGER_OUTER_Y, PushExpert, _path_hits
-from crilx.sim.actions import STOP
+from crilx.sim.actions import NAMES, STOP
 from crilx.sim.env import DiscreteEnv
 
 TASKS = ["push-v3", "sweep-into-v3", "coffee-button-v3", "faucet-open-v3", "window-open-v3"]
@@ -79,7 +79,7 @@ def test_height_first_experts_make_every_height_move_first_and_alike(task: str) 
         runs = set()
         for seed in DEFAULT_SEEDS:
             moves = [int(a) for a in run_expert(env, expert, seed).actions if a != STOP]
-            height = [i for i, a in enumerate(moves) if a in (5, 6)]  # +z, -z
+            height = [i for i, a in enumerate(moves) if NAMES[a] in ("+z", "-z")]
             assert height == list(range(len(height))) and height, f"{task} seed {seed}: {moves}"
             runs.add((len(height), moves[0]))
         assert len(runs) == 1, f"{task}: the height leg differs between resets: {runs}"

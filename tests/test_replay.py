@@ -203,6 +203,7 @@ def test_a_cril_run_with_the_learned_labeller_keeps_one_policy_a_replayed_task(t
     learned = run_tiny(tmp_path / "b", "cril", "replay.labeller=learned")
     policy_bytes = learned["memory_bytes"] - previous["memory_bytes"]
     assert policy_bytes > 0  # the weights kept for the first task (the last task is never replayed, none kept)
+    assert policy_bytes == learned["memory"]["policy_bytes"]  # one policy's weights and buffers, no more
     # two tasks: the policy after stage 0 is both the previous and the learned one, so the replay is the same
     assert learned["replay_stats"][1]["replay_actions"] == previous["replay_stats"][1]["replay_actions"]
 

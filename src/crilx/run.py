@@ -133,6 +133,7 @@ class RunParts:
     data_seconds: float
     clock: RunClock
     device: torch.device
+    experts: dict[str, str]  # each task's expert version (expert_versions), read once a run
 
 
 def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
@@ -146,11 +147,12 @@ def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
 def _train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     results_path = run_dir / "results.json"
     digest = config_digest(cfg)
-    done = _finished(results_path, digest, run_dir, expert_versions(cfg))
+    experts = expert_versions(cfg)
+    done = _finished(results_path, digest, run_dir, experts)
     if done is not None:
         return done
 
-    parts = build_parts(cfg, run_dir, digest)
+    parts = build_parts(cfg, run_dir, digest, experts)
     loop = LoopParts(parts.tasks, parts.stream, parts.trainer, parts.strategy, parts.evaluator, parts.logger,
                      Budget(cfg.train.steps, cfg.train.epochs, cfg.train.batch_size, cfg.train.curve_every,
                             cfg.train.offline_mix),
@@ -203,7 +205,7 @@ def _finished(results_path: Path, digest: str, run_dir: Path, experts: dict[str,
     return None
 
 
-def build_parts(cfg: DictConfig, run_dir: Path, digest: str) -> RunParts:
+def build_parts(cfg: DictConfig, run_dir: Path, digest: str, experts: dict[str, str]) -> RunParts:
     """Build every part from the config, then restore them from the newest checkpoint if there is one."""
     clock = RunClock()
     if cfg.threads:
@@ -253,7 +255,8 @@ def build_parts(cfg: DictConfig, run_dir: Path, digest: str) -> RunParts:
         log.info("resuming %s after stage %d", run_dir, state.stages_done)
     else:
         logger.log({"event": "start", "method": cfg.method.name, "seed": cfg.seed, "tasks": tasks})
-    return RunParts(tasks, stream, trainer, strategy, evaluator, logger, state, workspace, data_seconds, clock, device)
+    return RunParts(tasks, stream, trainer, strategy, evaluator, logger, state, workspace, data_seconds, clock, device,
+                    experts)
 
 
 def policy_spec(cfg: DictConfig) -> tuple[str, dict[str, Any], AugmentConfig]:
@@ -281,7 +284,7 @@ def results_of(cfg: DictConfig, parts: RunParts, digest: str, status: str) -> di
         "data_access": parts.stream.ledger_dicts(), "device": str(parts.device), "machine": machine.describe(),
         "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
         "config_digest": digest, "config": OmegaConf.to_container(cfg, resolve=True), "versions": versions(),
-        "experts": expert_versions(cfg),
+        "experts": parts.experts,
         "command": " ".join(sys.argv),
     }
 
