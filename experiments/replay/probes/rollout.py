@@ -13,7 +13,7 @@ from omegaconf import OmegaConf
 from crilx.config import compose_config
 from crilx.data.store import DemoStore
 from crilx.frames import float_to_uint8, to_tensor
-from crilx.run import build_parts
+from crilx.run import build_parts, expert_versions
 from crilx.sim.actions import MOVES
 from crilx.sources import spec_for_task
 
@@ -63,4 +63,4 @@ def restore(run: Path, stage: int):
         for p in (run / "checkpoints").glob(f"stage{stage}.*"):
             shutil.copy(p, Path(tmp) / "checkpoints" / p.name)
         saved = torch.load(Path(tmp) / "checkpoints" / f"stage{stage}.pt", weights_only=False, map_location="cpu")
-        return cfg, build_parts(cfg, Path(tmp), saved["config_digest"])
+        return cfg, build_parts(cfg, Path(tmp), saved["config_digest"], expert_versions(cfg))

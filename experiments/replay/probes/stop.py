@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np, torch
 from omegaconf import OmegaConf
 torch.set_num_threads(1)
-from crilx.run import build_parts
+from crilx.run import build_parts, expert_versions
 from crilx.replay.cril import imagine
 from crilx.sim.actions import STOP, NUM_ACTIONS
 
@@ -16,7 +16,7 @@ cfg.replay.imagine_end = "argmax"
 tmp = Path(tempfile.mkdtemp()); shutil.copytree(src / "checkpoints", tmp / "checkpoints")
 # checkpoints carry the digest of the run's config (without imagine_end)
 saved_digest = torch.load(sorted((tmp / "checkpoints").glob("stage*.pt"))[-1], weights_only=False, map_location="cpu")["config_digest"]
-parts = build_parts(cfg, tmp, saved_digest)
+parts = build_parts(cfg, tmp, saved_digest, expert_versions(cfg))
 strat, policy = parts.strategy, parts.trainer.policy
 out = {}
 for task in sorted(strat.caps):
