@@ -334,3 +334,18 @@ def test_from_first_predictor_draws_from_the_first_frame_and_the_net_move():
     fed, drawn = errors[False], errors[True]
     assert fed[1] > 2 * fed[0] and drawn[1] < 1.5 * drawn[0], errors  # the fed-back error compounds, the drawn one not
     assert drawn[1] < 0.6 * drawn[2] and drawn[1] < 0.8 * fed[1], errors  # it learned where the dot goes
+
+
+def test_weight_average_ends_each_fit_on_the_moving_average_of_its_weights():
+    """With decay d, one update moves the average 1 - d of the way from the start to the updated weights; the raw
+    net, trained the same way from the same seed, holds the updated weights the fit would end on without it."""
+    trajs = _moving_square(4, 8, seed=0)
+    raw, averaged = _build(seed=3), _build(seed=3, weight_average=0.5)
+    start = [p.detach().clone() for p in raw.net.parameters()]
+    raw.fit(trajs, steps=1, batch_size=8)
+    averaged.fit(trajs, steps=1, batch_size=8)
+    for s, updated, a in zip(start, raw.net.parameters(), averaged.net.parameters(), strict=True):
+        torch.testing.assert_close(a.detach(), s + 0.5 * (updated.detach() - s))
+    assert not all(torch.equal(a, r) for a, r in zip(averaged.net.parameters(), raw.net.parameters(), strict=True))
+    with pytest.raises(ValueError, match="weight_average must lie in"):
+        _build(weight_average=1.0)

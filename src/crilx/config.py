@@ -241,6 +241,7 @@ class EncDecSchema(FitSchema):
     skips: bool = False
     motion_weight: float = 0.0
     from_first: bool = False
+    weight_average: float = 0.0
 
 
 @dataclass

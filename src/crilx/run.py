@@ -70,6 +70,7 @@ NEUTRAL_SETTINGS: dict[str, Any] = {
     "budget.soft_labels": False,
     "budget.predictor_skips": False,
     "predictor.skips": False,
+    "predictor.weight_average": 0.0,
 }
 
 # Settings that only an offline strategy (one stage over several tasks) reads: left out of every other run's digest

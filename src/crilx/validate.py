@@ -103,6 +103,9 @@ def check_settings(cfg: DictConfig) -> None:
     for key in ("input_noise", "motion_weight"):
         if (cfg.get("predictor") or {}).get(key) is not None:
             _positive(cfg, f"predictor.{key}", allow_zero=True)
+    average = (cfg.get("predictor") or {}).get("weight_average")
+    if average is not None and not 0.0 <= average < 1.0:
+        raise ConfigError(f"predictor.weight_average={average} is invalid; allowed: a decay in [0, 1) (0: off)")
     factor = (cfg.get("replay") or {}).get("episode_factor")
     if factor is not None and not (isinstance(factor, int) and factor >= 1):
         raise ConfigError(f"replay.episode_factor={factor} is invalid; allowed: a whole number >= 1 (1: as many "

@@ -55,6 +55,12 @@ one. What the net move does not say (a drawer left open when the arm has come ba
 on the quick tasks the arm's path makes it nearly so. The current frame is not read, so `input_noise` and
 `anchor` do not apply.
 
+A seventh, off by default (`weight_average` d): an exponential moving average of the weights through each fit
+(each update moves it 1 - d of the way to the new weights), and the fit ends with the net set to it, as the
+policy trainer's `train.weight_average` does. The replay is imagined from the weights the last fit ended on,
+and where they sit on Adam's noisy path decides a run: at the quick budget, a larger step (lr 5e-4 for 2e-4)
+halved reach right after the second stage on both seeds tried (`experiments/replay/README.md`, section 17).
+
 Registered beside it, `unet`: the same encoder and decoder with skip connections (U-Net), each decoder level
 also reading the encoder's features at its resolution. Through the 64-d code alone the decoder must redraw the
 arm's outline from a summary of the whole frame, and at a move's shift of a third of a pixel the arm smears
@@ -213,6 +219,7 @@ class EncDecPredictor(Checkpointed):
         skips: bool | None = None,  # U-Net skip connections (module docstring); None: the class's
         motion_weight: float = 0.0,  # extra weight on the pixels that move (module docstring)
         from_first: bool = False,  # every frame drawn from the first one and the net move (module docstring)
+        weight_average: float = 0.0,  # decay of the weights' moving average a fit ends on (module docstring)
         eval_batch: int = 256,  # open-loop rollouts
         snapshot_every: int = 100, log_every: int = 50,  # the fit loop's: guard snapshots, log records
     ) -> None:
@@ -226,6 +233,10 @@ class EncDecPredictor(Checkpointed):
         if not float(motion_weight) >= 0:
             raise ValueError(f"predictor motion_weight must be 0 or more, got {motion_weight}")
         self.motion_weight = float(motion_weight)
+        if not 0.0 <= float(weight_average) < 1.0:
+            raise ValueError(f"predictor weight_average must lie in [0, 1), got {weight_average}")
+        self.weight_average = float(weight_average)
+        self._average: list[torch.Tensor] = []
         if skips is not None and type(self).skips and not skips:
             raise ValueError(f"the {self.name} predictor always has its skip connections; skips=false is encdec")
         self.skips = bool(self.skips if skips is None else skips)
@@ -267,7 +278,18 @@ class EncDecPredictor(Checkpointed):
         starts = self._sequence_starts(np.r_[src[1:] == dst[:-1], False])
         self.net.train()
         step = partial(self._train_step, data, starts, batch_size)
-        return self.loop.run(step, steps, batch_size, progress=progress, log=log)
+        finish = None
+        if self.weight_average:
+            self._average = [p.detach().clone() for p in self.net.parameters()]
+            finish = self._use_average
+        summary = self.loop.run(step, steps, batch_size, progress=progress, log=log, finish=finish)
+        self._average = []
+        return summary
+
+    @torch.no_grad()
+    def _use_average(self) -> None:
+        for p, a in zip(self.net.parameters(), self._average, strict=True):
+            p.copy_(a)
 
     def _sequence_starts(self, chained: np.ndarray) -> torch.Tensor | None:
         """Transitions that start a run of `rollout_steps` chained ones (None: single transitions);
@@ -309,6 +331,10 @@ class EncDecPredictor(Checkpointed):
             loss = loss + motion_weighted_mse(seen, y, before, self.motion_weight) / k
         if not self.loop.update(loss, self.opt):
             return None
+        if self._average:
+            with torch.no_grad():
+                torch._foreach_lerp_(self._average, [p.detach() for p in self.net.parameters()],
+                                     1.0 - self.weight_average)
         return {"mse": loss.detach(), "copy_mse": (x - targets[0]).pow(2).mean()}
 
     # -- use ---------------------------------------------------------------------

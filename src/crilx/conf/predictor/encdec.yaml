@@ -17,3 +17,4 @@ anchor: ${budget.predictor_anchor}   # the first frame blended back in where not
 skips: ${budget.predictor_skips}   # U-Net skip connections (the unet option); see crilx.models.predictor
 motion_weight: 0.0      # extra weight on the squared error of pixels that move (the arm); see crilx.models.predictor
 from_first: false       # every frame drawn from the first frame and the net move since it; see crilx.models.predictor
+weight_average: 0.0     # decay of the weights' moving average a fit ends on (0: off); see crilx.models.predictor
