@@ -60,6 +60,8 @@ A seventh, off by default (`weight_average` d): an exponential moving average of
 policy trainer's `train.weight_average` does. The replay is imagined from the weights the last fit ended on,
 and where they sit on Adam's noisy path decides a run: at the quick budget, a larger step (lr 5e-4 for 2e-4)
 halved reach right after the second stage on both seeds tried (`experiments/replay/README.md`, section 17).
+Measured there at 0.99 on two seeds: imagined frames far closer to the real ones by KID, cril's reach not better;
+off in every preset.
 
 Registered beside it, `unet`: the same encoder and decoder with skip connections (U-Net), each decoder level
 also reading the encoder's features at its resolution. Through the 64-d code alone the decoder must redraw the
