@@ -3,7 +3,8 @@ paired difference (B - A) with its 95% t interval over seeds, read through the r
 
     python experiments/replay/probes/paired.py A=DIR B=DIR
 
-Each DIR holds runs (`*/seed=*/results.json`, complete ones only).
+Each DIR holds runs (`*/seed=*/results.json`, complete ones only); DIR1+DIR2 pools the seeds of several (a seed in
+two of them is refused).
 """
 import sys
 from pathlib import Path
@@ -17,7 +18,13 @@ from crilx.report.readouts import final_average
 arms = []
 for arg in sys.argv[1:3]:
     label, _, root = arg.rpartition("=")
-    runs = {r.seed: r for r in (load_run(p) for p in find_results(Path(root))) if r.complete}
+    runs = {}
+    for part in root.split("+"):
+        for r in (load_run(p) for p in find_results(Path(part))):
+            if r.complete:
+                if r.seed in runs:
+                    sys.exit(f"{label}: seed {r.seed} is in more than one of {root}")
+                runs[r.seed] = r
     arms.append((label, runs))
 (a, ra), (b, rb) = arms
 seeds = sorted(set(ra) & set(rb))
