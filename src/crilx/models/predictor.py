@@ -58,8 +58,8 @@ on the quick tasks the arm's path makes it nearly so. The current frame is not r
 A seventh, off by default (`weight_average` d): an exponential moving average of the weights through each fit
 (each update moves it 1 - d of the way to the new weights), and the fit ends with the net set to it, as the
 policy trainer's `train.weight_average` does. The replay is imagined from the weights the last fit ended on,
-and where they sit on Adam's noisy path decides a run: at the quick budget, a larger step (lr 5e-4 for 2e-4)
-halved reach right after the second stage on both seeds tried (`experiments/replay/README.md`, section 17).
+and at the quick budget how the predictor trains moves cril's reach a lot: a larger step (lr 5e-4 for 2e-4)
+halved it right after the second stage on both seeds tried (`experiments/replay/README.md`, section 17).
 Measured there at 0.99 on two seeds: imagined frames far closer to the real ones by KID, cril's reach not better;
 off in every preset.
 
