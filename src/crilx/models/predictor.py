@@ -93,6 +93,7 @@ from crilx.sim.actions import MOVES
 from crilx.train.fit_loop import FitLoop
 from crilx.train.guard import DivergenceGuard
 from crilx.train.state import Checkpointed
+from crilx.train.weight_average import WeightAverage
 from crilx.trajectories import Trajectories
 
 MOVE_SCALE = 16.0  # net moves enter the embedding divided by this: a quick episode's legs are 10-25 moves
@@ -238,7 +239,7 @@ class EncDecPredictor(Checkpointed):
         if not 0.0 <= float(weight_average) < 1.0:
             raise ValueError(f"predictor weight_average must lie in [0, 1), got {weight_average}")
         self.weight_average = float(weight_average)
-        self._average: list[torch.Tensor] = []
+        self._average: WeightAverage | None = None
         if skips is not None and type(self).skips and not skips:
             raise ValueError(f"the {self.name} predictor always has its skip connections; skips=false is encdec")
         self.skips = bool(self.skips if skips is None else skips)
@@ -282,16 +283,11 @@ class EncDecPredictor(Checkpointed):
         step = partial(self._train_step, data, starts, batch_size)
         finish = None
         if self.weight_average:
-            self._average = [p.detach().clone() for p in self.net.parameters()]
-            finish = self._use_average
+            self._average = WeightAverage(self.net, self.weight_average)
+            finish = self._average.apply
         summary = self.loop.run(step, steps, batch_size, progress=progress, log=log, finish=finish)
-        self._average = []
+        self._average = None
         return summary
-
-    @torch.no_grad()
-    def _use_average(self) -> None:
-        for p, a in zip(self.net.parameters(), self._average, strict=True):
-            p.copy_(a)
 
     def _sequence_starts(self, chained: np.ndarray) -> torch.Tensor | None:
         """Transitions that start a run of `rollout_steps` chained ones (None: single transitions);
@@ -333,10 +329,8 @@ class EncDecPredictor(Checkpointed):
             loss = loss + motion_weighted_mse(seen, y, before, self.motion_weight) / k
         if not self.loop.update(loss, self.opt):
             return None
-        if self._average:
-            with torch.no_grad():
-                torch._foreach_lerp_(self._average, [p.detach() for p in self.net.parameters()],
-                                     1.0 - self.weight_average)
+        if self._average is not None:
+            self._average.update()
         return {"mse": loss.detach(), "copy_mse": (x - targets[0]).pow(2).mean()}
 
     # -- use ---------------------------------------------------------------------

@@ -18,6 +18,7 @@ from crilx.train.augment import AugmentConfig, augment
 from crilx.train.fit_loop import FitLoop
 from crilx.train.guard import DivergenceGuard
 from crilx.train.state import Checkpointed
+from crilx.train.weight_average import WeightAverage
 from crilx.trajectories import Trajectories
 
 
@@ -101,7 +102,7 @@ class PolicyTrainer(Checkpointed):
         self.channels_last = channels_last
         self.bf16 = bf16
         self.weight_average = weight_average
-        self._average: list[torch.Tensor] = []
+        self._average: WeightAverage | None = None
         self.optimizer = torch.optim.Adam(policy.parameters(), lr=lr)
         self.augment_cfg = augment_cfg
         self.generator = torch.Generator(device=device).manual_seed(seed)
@@ -141,10 +142,10 @@ class PolicyTrainer(Checkpointed):
         step = partial(self._train_step, frames, actions, sampler, batch_size)
         finish = None
         if self.weight_average:
-            self._average = [p.detach().clone() for p in self.policy.parameters()]
-            finish = self._use_average
+            self._average = WeightAverage(self.policy, self.weight_average)
+            finish = self._average.apply
         summary = self.loop.run(step, steps, batch_size, progress=progress, on_step=done, desc=desc, finish=finish)
-        self._average = []
+        self._average = None
         return {"final_loss": float(np.mean(losses[-20:])) if losses else None, **summary}
 
     def _train_step(
@@ -157,16 +158,9 @@ class PolicyTrainer(Checkpointed):
         loss = self._loss(x, actions[idx])
         if not self.loop.update(loss, self.optimizer):
             return None
-        if self._average:
-            with torch.no_grad():
-                torch._foreach_lerp_(self._average, [p.detach() for p in self.policy.parameters()],
-                                     1.0 - self.weight_average)
+        if self._average is not None:
+            self._average.update()
         return {"loss": loss.detach()}
-
-    @torch.no_grad()
-    def _use_average(self) -> None:
-        for p, a in zip(self.policy.parameters(), self._average):
-            p.copy_(a)
 
     def _loss(self, x: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
         """Cross-entropy of the policy on x in the trainer's memory format and precision (the bench times this too)."""
