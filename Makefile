@@ -4,7 +4,9 @@ VENV    ?= .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 SWEEP   ?= quick
-METHODS ?= cril,cril_vae,dgr,tdgr,finetune,rehearsal,joint
+# cril first and cril_vae after tdgr: cril_vae loads the first-task predictor that cril makes (crilx.train.fit_cache)
+# once it is made, instead of waiting for it beside cril
+METHODS ?= cril,joint,tdgr,cril_vae,dgr,finetune,rehearsal
 SEEDS   ?= 0,1,2,3,4
 OUT     ?= multirun
 

@@ -25,6 +25,7 @@ BAD = [
     (["+method=cril", "train.batch_size=-1"], "train.batch_size=-1 is invalid"),
     (["+method=cril", "device=tpu"], "device=tpu is invalid; allowed: auto, cpu, cuda"),
     (["+method=cril", "out_root=/proc/crilx-out"], "out_root=/proc/crilx-out is not writable"),
+    (["+method=cril", "fit_cache=/proc/crilx-fits"], "fit_cache=/proc/crilx-fits is not writable"),
     (["+method=cril", "generator=diffusion"], "Available options in 'generator'"),
     (["+method=cril", "logger=tensorboard"], "Available options in 'logger'"),
     (["+method=cril", "logger.mode=sometimes"], "logger.mode=sometimes is invalid"),

@@ -108,6 +108,7 @@ class RootSchema:
     sweep: str = MISSING
     out_root: str = "multirun"
     progress: bool = True
+    fit_cache: str | None = None
     data: DataSchema = field(default_factory=DataSchema)
     train: TrainSchema = field(default_factory=TrainSchema)
     budget: BudgetSchema = field(default_factory=BudgetSchema)

@@ -23,6 +23,7 @@ from crilx.replay.base import ReplayStrategy, StageContext
 from crilx.replay.fidelity import TaskProfile
 from crilx.replay.fidelity import measure as fidelity_of
 from crilx.stream import TaskStream
+from crilx.train.fit_cache import FitCache
 from crilx.train.policy_trainer import PolicyTrainer
 from crilx.trajectories import Trajectories
 
@@ -140,6 +141,7 @@ class LoopParts:
     seed: int
     run_dir: Path
     progress: bool = False
+    fits: FitCache = field(default_factory=lambda: FitCache(None))
 
 
 class _Clock:
@@ -182,6 +184,7 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
             progress=parts.progress,
             log=lambda rec, s=stage.index: parts.logger.log({"stage": s, **rec}),
             heldout=lambda j: parts.stream.heldout(j, phase="diagnostics"),
+            fits=parts.fits,
         )
         with clock("replay_generate"):
             replay = parts.strategy.before_task(ctx)
@@ -204,19 +207,15 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
         frames_per_task = {j: int(real.lengths[real.task == j].sum()) for j in stage.tasks}
         steps = parts.budget.stage_steps(stage, frames_per_task)
         shares = parts.budget.task_shares(stage, frames_per_task)
-        curve_point = _curve_recorder(parts, state, stage, steps, stage_t)
         with clock("policy_train"):
-            fit = parts.trainer.fit(
-                mixed, steps, parts.budget.batch_size, on_step=curve_point,
-                progress=parts.progress, desc=f"policy {_label(parts, stage)}", task_shares=shares,
-            )
+            fit, reused = _fit_policy(parts, state, stage, mixed, steps, shares, stage_t)
         stage_t["policy_train"] -= stage_t.get("eval_curve", 0.0)  # the curve's evaluations are counted apart
         state.global_step += steps
         with clock("replay_update"):
             models = parts.strategy.after_task(ctx, real, mixed) or {}
         del mixed
         state.spent.append(_spent(stage, steps, parts.budget.batch_size, stage_t["policy_train"], real, replayed,
-                                  models, parts.strategy.memory_bytes(), shares))
+                                  models, parts.strategy.memory_bytes(), shares, reused))
         with clock("eval_accuracy"):
             row = parts.evaluator.accuracy_row(parts.trainer.policy, stage.learned, n)
         with clock("eval_success"):
@@ -242,6 +241,34 @@ def run_continual(parts: LoopParts, state: RunState, on_stage_done: Callable[[Ru
 def _label(parts: LoopParts, stage: Stage) -> str:
     names = [parts.task_names[j] for j in stage.tasks]
     return names[0] if len(names) == 1 else f"{len(names)} tasks"
+
+
+def _fit_policy(parts: LoopParts, state: RunState, stage: Stage, mixed: Trajectories, steps: int,
+                shares: dict[int, float] | None, timings: dict[str, float]) -> tuple[dict[str, Any], bool]:
+    """The stage's policy fit with its forgetting-curve points, through the fit cache: on the first task every
+    sequential method makes this same fit, and it is made once (`crilx.train.fit_cache`). What the fit reads
+    besides the trainer is named in the cache key: the mix, the budget, where the curve's points go, and the
+    held-out data the curve scores."""
+    heldout = [parts.evaluator.heldout(j) for j in stage.learned]
+    inputs = (mixed, steps, parts.budget.batch_size, shares, parts.budget.curve_every, state.global_step,
+              stage.index, stage.learned, len(parts.task_names), heldout)
+    before = len(state.curve)
+    curve_point = _curve_recorder(parts, state, stage, steps, timings)
+
+    def fit() -> tuple[dict[str, Any], list[dict[str, Any]]]:
+        summary = parts.trainer.fit(mixed, steps, parts.budget.batch_size, on_step=curve_point,
+                                    progress=parts.progress, desc=f"policy {_label(parts, stage)}",
+                                    task_shares=shares)
+        return summary, state.curve[before:]
+
+    (summary, points), reused = parts.fits.once(parts.trainer, inputs, fit, f"policy {_label(parts, stage)}")
+    if reused:
+        for point in points:
+            state.curve.append(point)
+            parts.logger.log({"event": "curve", "step": point["step"], "curve_accuracy": point["accuracy"],
+                              "loss": point["loss"]})
+        parts.logger.log({"event": "fit_reused", "part": "policy", "stage": stage.index})
+    return summary, reused
 
 
 def _curve_recorder(parts: LoopParts, state: RunState, stage: Stage, steps: int,
@@ -294,7 +321,7 @@ def _replay_counts(replay: Trajectories) -> dict[str, dict[str, int]]:
 
 def _spent(stage: Stage, steps: int, batch: int, policy_seconds: float, real: Trajectories,
            replayed: dict[str, dict[str, int]], models: dict[str, dict[str, Any]], memory_bytes: int,
-           shares: dict[int, float] | None = None) -> dict[str, Any]:
+           shares: dict[int, float] | None = None, policy_reused: bool = False) -> dict[str, Any]:
     """What this stage consumed, so parity between methods can be read off results.json."""
     per_task, eps = replayed["frames"], replayed["episodes"]
     present = sorted(set(stage.tasks) | {int(t) for t in per_task})
@@ -302,5 +329,6 @@ def _spent(stage: Stage, steps: int, batch: int, policy_seconds: float, real: Tr
     return {"stage": stage.index, "policy_updates": steps, "policy_samples": steps * batch,
             "policy_task_shares": {str(j): round(float(w), 6) for j, w in shares.items()},
             "policy_epochs": steps * batch / max(1, real.num_frames),  # passes over the stage's real frames
-            "policy_seconds": float(policy_seconds), "replay_frames_per_task": per_task,
+            "policy_seconds": float(policy_seconds), "policy_reused": bool(policy_reused),
+            "replay_frames_per_task": per_task,
             "replay_episodes_per_task": eps, "models": models, "memory_bytes": int(memory_bytes)}

@@ -33,6 +33,7 @@ from crilx.runlock import holding
 from crilx.sources import source_of
 from crilx.stream import TaskStream
 from crilx.train.augment import AugmentConfig
+from crilx.train.fit_cache import FitCache
 from crilx.train.policy_trainer import PolicyTrainer
 from crilx.validate import validate
 from crilx.workspace import GlobalRng, RunClock, Value, Workspace, peek
@@ -92,7 +93,7 @@ def config_digest(cfg: DictConfig) -> str:
     """Hash of what determines the results (not where they go, where the data is cached or how they are shown),
     so a finished run is recognised on another machine whose demonstration store lives elsewhere."""
     c = OmegaConf.to_container(cfg, resolve=True)
-    for k in ("out_root", "progress", "logger", "sweep"):
+    for k in ("out_root", "progress", "logger", "sweep", "fit_cache"):
         c.pop(k, None)  # type: ignore[union-attr]
     for key, value in NEUTRAL_SETTINGS.items():
         found = OmegaConf.select(cfg, key, default=None)
@@ -157,7 +158,7 @@ def _train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     loop = LoopParts(parts.tasks, parts.stream, parts.trainer, parts.strategy, parts.evaluator, parts.logger,
                      Budget(cfg.train.steps, cfg.train.epochs, cfg.train.batch_size, cfg.train.curve_every,
                             cfg.train.offline_mix),
-                     parts.device, cfg.seed, run_dir, progress=cfg.progress)
+                     parts.device, cfg.seed, run_dir, progress=cfg.progress, fits=FitCache(cfg.get("fit_cache")))
 
     def on_stage_done(st: RunState) -> None:
         parts.workspace.save(run_dir / "checkpoints", st.stages_done)

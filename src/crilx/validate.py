@@ -153,6 +153,8 @@ def check_keys(cfg: DictConfig, path: str = "") -> None:
 def check_paths(cfg: DictConfig) -> None:
     _writable(cfg.out_root, "out_root")
     _creatable(cfg.data.root, "data.root")
+    if cfg.get("fit_cache"):
+        _creatable(cfg.fit_cache, "fit_cache")
 
 
 def _not_writable(path: str, key: str, e: OSError) -> ConfigError:

@@ -17,6 +17,8 @@ threads: 0              # torch intra-op threads; 0 = leave torch's default
 sweep: ${preset.name}   # runs are written to ${out_root}/<sweep>/<method>/seed=<seed>
 out_root: multirun
 progress: true
+fit_cache: ${out_root}/.fit_cache  # fits whose every input matches an earlier one's are loaded, not made again: the
+                                   # same figures, less time (crilx.train.fit_cache); null: every fit computed
 
 data:
   root: ${oc.env:CRILX_DATA,${oc.env:HOME}/.cache/crilx/demos}

@@ -23,6 +23,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from crilx.models.registry import Role
 from crilx.registry import Registry
+from crilx.train.fit_cache import FitCache
 from crilx.trajectories import Trajectories
 
 
@@ -49,6 +50,7 @@ class StageContext:
     progress: bool = False
     log: Callable[[dict], None] = field(default=lambda d: None)
     heldout: Callable[[int], Trajectories] | None = None  # held-out real data of a task in `tasks` (diagnostics only)
+    fits: FitCache = field(default_factory=lambda: FitCache(None))  # a model's fit made once (crilx.train.fit_cache)
 
     @property
     def held(self) -> int:

@@ -17,7 +17,7 @@ from crilx.frames import float_to_uint8, to_tensor
 from crilx.models.registry import FRAME_GENERATOR, PREDICTOR
 from crilx.replay.base import REPLAYS, StageContext
 from crilx.replay.diagnostics import save_json, save_replay_diagnostics
-from crilx.replay.generative import build_part
+from crilx.replay.generative import build_part, fit_once
 from crilx.sim.actions import MOVES, NUM_ACTIONS, STOP
 from crilx.trajectories import Trajectories
 
@@ -204,16 +204,17 @@ class CRIL:
                 self.learned[task] = {k: v.detach().cpu().clone() for k, v in ctx.policy.state_dict().items()}
         if ctx.last:
             return {}  # nothing is replayed after the last task; training now would only cost time
-        g = self.generator.fit(mixed.first_frames(), mixed.task, self.gen_budget.steps_for(ctx.held),
-                               self.gen_budget.batch_size, progress=ctx.progress, log=ctx.log)
-        p = self.predictor.fit(mixed, self.pred_budget.steps_for(ctx.held), self.pred_budget.batch_size,
-                               progress=ctx.progress, log=ctx.log)
+        first = mixed.first_frames()
+        g = fit_once(ctx, self.generator, self.gen_budget, "generator", (first, mixed.task), lambda n, b:
+                     self.generator.fit(first, mixed.task, n, b, progress=ctx.progress, log=ctx.log))
+        p = fit_once(ctx, self.predictor, self.pred_budget, "predictor", (mixed,), lambda n, b:
+                     self.predictor.fit(mixed, n, b, progress=ctx.progress, log=ctx.log))
         if ctx.heldout is not None:
             errors = {ctx.task_names[t]: self.predictor.open_loop_error(ctx.heldout(t)) for t in ctx.tasks}
             save_json(ctx.diag_dir, "predictor_open_loop.json", errors)
             for name, e in errors.items():
                 ctx.log({"event": "predictor_open_loop", "task": name, **_flat(e)})
-        return {"generator": self.gen_budget.spent(g), "predictor": self.pred_budget.spent(p)}
+        return {"generator": g, "predictor": p}
 
     def state_dict(self) -> dict[str, Any]:
         return {"generator": self.generator.state_dict(), "predictor": self.predictor.state_dict(),

@@ -19,7 +19,7 @@ import torch
 from crilx.models.registry import FRAME_GENERATOR
 from crilx.replay.base import REPLAYS, StageContext
 from crilx.replay.diagnostics import save_replay_diagnostics
-from crilx.replay.generative import build_part, labelled
+from crilx.replay.generative import build_part, fit_once, labelled
 from crilx.trajectories import Trajectories
 
 
@@ -61,9 +61,9 @@ class DGR:
             self.mean_lengths[task] = float(real.of_task(task).lengths.mean())
         if ctx.last:
             return {}  # nothing is replayed after the last task
-        g = self.generator.fit(mixed.frames, mixed.frame_task(), self.budget.steps_for(ctx.held),
-                               self.budget.batch_size, progress=ctx.progress, log=ctx.log)
-        return {"generator": self.budget.spent(g)}
+        frames, tasks = mixed.frames, mixed.frame_task()
+        return {"generator": fit_once(ctx, self.generator, self.budget, "generator", (frames, tasks), lambda n, b:
+                                      self.generator.fit(frames, tasks, n, b, progress=ctx.progress, log=ctx.log))}
 
     def state_dict(self) -> dict[str, Any]:
         return {"generator": self.generator.state_dict(), "mean_lengths": dict(self.mean_lengths)}

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -36,13 +37,27 @@ class FitBudget:
         """The steps of a fit after which the model must hold `held` tasks."""
         return STEP_RULES[self.rule](self.steps, held)
 
-    def spent(self, summary: dict) -> dict[str, float]:
-        """What one fit really consumed, from its summary: updates made (rolled-back ones excluded; critic
-        updates for a GAN, and then its generator's own `generator_updates`), real frames scored in them, wall
-        seconds."""
+    def spent(self, summary: dict, reused: bool = False, seconds: float | None = None) -> dict[str, float]:
+        """What one fit consumed, from its summary: updates made (rolled-back ones excluded; critic updates for a
+        GAN, and then its generator's own `generator_updates`), real frames scored in them, wall seconds (this
+        run's: `seconds` where the fit was loaded from the fit cache, `reused`, with the seconds it took when it
+        was made as `made_seconds`)."""
         own = {"generator_updates": int(summary["generator_updates"])} if "generator_updates" in summary else {}
+        made = float(summary.get("seconds", 0.0))
+        cached = {"reused": 1, "made_seconds": made} if reused else {"reused": 0}
         return {"updates": int(summary["updates"]), "samples": int(summary["samples"]),
-                "seconds": float(summary.get("seconds", 0.0)), **own}
+                "seconds": made if seconds is None or not reused else float(seconds), **own, **cached}
+
+
+def fit_once(ctx: Any, part: Any, budget: FitBudget, name: str, data: tuple,
+             fit: Callable[[int, int], dict]) -> dict[str, float]:
+    """`fit(steps, batch_size)` of a replay model at the stage's budget, through the run's fit cache (loaded where
+    the same part was fitted on the same data before: `crilx.train.fit_cache`); what it spent."""
+    steps = budget.steps_for(ctx.held)
+    t0 = time.perf_counter()
+    summary, reused = ctx.fits.once(part, (data, steps, budget.batch_size),
+                                    lambda: fit(steps, budget.batch_size), name)
+    return budget.spent(summary, reused, time.perf_counter() - t0)
 
 
 def build_part(

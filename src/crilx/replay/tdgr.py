@@ -15,7 +15,7 @@ import torch
 from crilx.models.registry import TRAJECTORY_GENERATOR
 from crilx.replay.base import REPLAYS, StageContext
 from crilx.replay.diagnostics import save_replay_diagnostics
-from crilx.replay.generative import build_part, labelled
+from crilx.replay.generative import build_part, fit_once, labelled
 from crilx.trajectories import Trajectories
 
 
@@ -50,9 +50,8 @@ class TDGR:
             self.lengths[task] = real.of_task(task).lengths.tolist()
         if ctx.last:
             return {}  # nothing is replayed after the last task
-        g = self.generator.fit(mixed, self.budget.steps_for(ctx.held),
-                               self.budget.batch_size, progress=ctx.progress, log=ctx.log)
-        return {"generator": self.budget.spent(g)}
+        return {"generator": fit_once(ctx, self.generator, self.budget, "generator", (mixed,), lambda n, b:
+                                      self.generator.fit(mixed, n, b, progress=ctx.progress, log=ctx.log))}
 
     def state_dict(self) -> dict[str, Any]:
         return {"generator": self.generator.state_dict(), "lengths": dict(self.lengths),
