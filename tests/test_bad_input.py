@@ -50,6 +50,8 @@ BAD = [
      "generator.conditioning=concat is unknown for generator=wgangp; allowed: projection, planes"),
     (["+method=dgr", "budget.replay_steps_per=epoch"], "budget.replay_steps_per=epoch is unknown; allowed: stage, task"),
     (["+method=cril", "predictor.motion_weight=-2"], "predictor.motion_weight=-2.0 is invalid; allowed: a number >= 0"),
+    (["+method=cril", "predictor.net_move=true", "predictor.from_first=true"],
+     "predictor.net_move=true is invalid with predictor.from_first=true"),
     (["+method=cril", "predictor.weight_average=1.0"],
      "predictor.weight_average=1.0 is invalid; allowed: a decay in [0, 1) (0: off)"),
     (["+method=cril", "policy.name=resnet"], "unknown policy 'resnet'"),

@@ -336,6 +336,23 @@ def test_from_first_predictor_draws_from_the_first_frame_and_the_net_move():
     assert drawn[1] < 0.6 * drawn[2] and drawn[1] < 0.8 * fed[1], errors  # it learned where the dot goes
 
 
+def test_net_move_predictor_reads_the_current_frame_and_the_net_move():
+    """Both change its prediction (a from_first predictor reads no current frame, a plain one no net move); it
+    needs the net move, and from_first with it is refused."""
+    pred = _build(name="unet", net_move=True)
+    pred.fit(_sliding_dot(8, 6, seed=1), steps=3, batch_size=8)
+    x, first = torch.rand(2, 3, 64, 64) * 2 - 1, torch.rand(2, 3, 64, 64) * 2 - 1
+    a, t, moved = torch.ones(2, dtype=torch.long), torch.zeros(2, dtype=torch.long), torch.ones(2, 3)
+    out = pred.step(x, a, t, first, moved)
+    assert not torch.equal(out, pred.step(-x, a, t, first, moved))
+    assert not torch.equal(out, pred.step(x, a, t, first, 3 * moved))
+    assert torch.equal(out, pred.step(x, a, t, -first, moved)), "the first frame itself is not read"
+    with pytest.raises(ValueError, match="net moves"):
+        pred.step(x, a, t, first)
+    with pytest.raises(ValueError, match="already reads the net move"):
+        _build(from_first=True, net_move=True)
+
+
 def test_weight_average_ends_each_fit_on_the_moving_average_of_its_weights():
     """With decay d, one update moves the average 1 - d of the way from the start to the updated weights; the raw
     net, trained the same way from the same seed, holds the updated weights the fit would end on without it."""

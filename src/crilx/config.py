@@ -242,6 +242,7 @@ class EncDecSchema(FitSchema):
     skips: bool = False
     motion_weight: float = 0.0
     from_first: bool = False
+    net_move: bool = False
     weight_average: float = 0.0
 
 

@@ -72,6 +72,7 @@ NEUTRAL_SETTINGS: dict[str, Any] = {
     "budget.predictor_skips": False,
     "predictor.skips": False,
     "predictor.weight_average": 0.0,
+    "predictor.net_move": False,
 }
 
 # Settings that only an offline strategy (one stage over several tasks) reads: left out of every other run's digest

@@ -103,6 +103,10 @@ def check_settings(cfg: DictConfig) -> None:
     for key in ("input_noise", "motion_weight"):
         if (cfg.get("predictor") or {}).get(key) is not None:
             _positive(cfg, f"predictor.{key}", allow_zero=True)
+    pred = cfg.get("predictor") or {}
+    if pred.get("net_move") and pred.get("from_first"):
+        raise ConfigError("predictor.net_move=true is invalid with predictor.from_first=true, which already reads the "
+                          "net move; allowed: one of them")
     average = (cfg.get("predictor") or {}).get("weight_average")
     if average is not None and not 0.0 <= average < 1.0:
         raise ConfigError(f"predictor.weight_average={average} is invalid; allowed: a decay in [0, 1) (0: off)")

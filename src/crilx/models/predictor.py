@@ -63,6 +63,12 @@ halved it right after the second stage on both seeds tried (`experiments/replay/
 Measured there at 0.99 on two seeds: imagined frames far closer to the real ones by KID, cril's reach not better;
 off in every preset.
 
+An eighth, off by default (`net_move`): the net move since the first frame (as `from_first` reads it) joins the
+task and the move in the conditioning, and the current frame is read as always. A fed-back predictor knows where
+the arm is only from its own last frame, whose misplacement it carries on; `from_first` knows it from the net
+move but not from the frame, and lost the imagined arm's response to the moves (`experiments/replay/README.md`,
+section 12). With both, what the frame shows and where the moves put the arm are read side by side.
+
 Registered beside it, `unet`: the same encoder and decoder with skip connections (U-Net), each decoder level
 also reading the encoder's features at its resolution. Through the 64-d code alone the decoder must redraw the
 arm's outline from a summary of the whole frame, and at a move's shift of a third of a pixel the arm smears
@@ -152,6 +158,7 @@ class EncoderDecoder(nn.Module):
         skips: bool = False,
         anchor: bool = False,
         from_first: bool = False,
+        net_move: bool = False,
     ) -> None:
         super().__init__()
         if anchor and not residual:
@@ -160,12 +167,15 @@ class EncoderDecoder(nn.Module):
         if from_first and anchor:
             raise ValueError("a from_first predictor draws from the first frame alone; anchor does not apply: "
                              "allowed: anchor=false with from_first=true")
+        if from_first and net_move:
+            raise ValueError("a from_first predictor already reads the net move: allowed: net_move=false with "
+                             "from_first=true")
         self.num_tasks, self.num_actions, self.residual, self.skips = num_tasks, num_actions, residual, skips
-        self.anchor, self.from_first = anchor, from_first
+        self.anchor, self.from_first, self.net_move = anchor, from_first, net_move
         conv = DCGANEncoder(6 if anchor else 3, base, norm=norm)
         self.encoder = nn.Sequential(conv, nn.Conv2d(conv.out_channels, code_dim, 4, 1, 0), nn.Flatten())
         self.embed = nn.Sequential(
-            nn.Linear(num_tasks + num_actions + (3 if from_first else 0), embed_dim), nn.ReLU(True),
+            nn.Linear(num_tasks + num_actions + (3 if from_first or net_move else 0), embed_dim), nn.ReLU(True),
             nn.Linear(embed_dim, embed_dim),
         )
         self.decoder = DCGANDecoder(code_dim + embed_dim, base, out_channels=4 if anchor else 3, norm=norm,
@@ -188,6 +198,10 @@ class EncoderDecoder(nn.Module):
                 raise ValueError("a from_first predictor needs the episodes' first frames and their net moves")
             cond = torch.cat([cond, moved.to(cond.dtype) / MOVE_SCALE], 1)
             frames = seen = first
+        elif self.net_move:
+            if moved is None:
+                raise ValueError("a net_move predictor needs the episodes' net moves")
+            cond = torch.cat([cond, moved.to(cond.dtype) / MOVE_SCALE], 1)
         if self.anchor:
             if first is None:
                 raise ValueError("an anchored predictor needs the episodes' first frames")
@@ -222,6 +236,7 @@ class EncDecPredictor(Checkpointed):
         skips: bool | None = None,  # U-Net skip connections (module docstring); None: the class's
         motion_weight: float = 0.0,  # extra weight on the pixels that move (module docstring)
         from_first: bool = False,  # every frame drawn from the first one and the net move (module docstring)
+        net_move: bool = False,  # the net move read beside the current frame (module docstring)
         weight_average: float = 0.0,  # decay of the weights' moving average a fit ends on (module docstring)
         eval_batch: int = 256,  # open-loop rollouts
         snapshot_every: int = 100, log_every: int = 50,  # the fit loop's: guard snapshots, log records
@@ -245,7 +260,7 @@ class EncDecPredictor(Checkpointed):
         self.skips = bool(self.skips if skips is None else skips)
         self.net = seeded(
             seed, lambda: EncoderDecoder(num_tasks, num_actions, base_channels, code_dim, embed_dim, norm, residual, self.skips,
-                                         bool(anchor), bool(from_first))
+                                         bool(anchor), bool(from_first), bool(net_move))
         ).to(self.device)
         self.opt = torch.optim.Adam(self.net.parameters(), lr=lr, betas=(float(betas[0]), float(betas[1])))
         self._moves = torch.as_tensor(MOVES, dtype=torch.float32, device=self.device)
@@ -338,7 +353,7 @@ class EncDecPredictor(Checkpointed):
              first: torch.Tensor | None = None, moved: torch.Tensor | None = None) -> torch.Tensor:
         """frames (B, 3, 64, 64) float in [-1, 1] on the device, actions (B,), task_ids (B,), the episodes' first
         frames like `frames` (read by an anchored or from_first predictor only), and (B, 3) their net moves since
-        the first frame, this action included (read by a from_first predictor only) -> (B, 3, 64, 64)."""
+        the first frame, this action included (read by a from_first or net_move predictor only) -> (B, 3, 64, 64)."""
         self.net.eval()
         with torch.inference_mode():
             return self.net(frames.to(self.device), actions.to(self.device), task_ids.to(self.device),
