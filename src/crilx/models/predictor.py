@@ -67,7 +67,9 @@ An eighth, off by default (`net_move`): the net move since the first frame (as `
 task and the move in the conditioning, and the current frame is read as always. A fed-back predictor knows where
 the arm is only from its own last frame, whose misplacement it carries on; `from_first` knows it from the net
 move but not from the frame, and lost the imagined arm's response to the moves (`experiments/replay/README.md`,
-section 12). With both, what the frame shows and where the moves put the arm are read side by side.
+section 12). With both, what the frame shows and where the moves put the arm are read side by side. Measured once,
+by `experiments/replay/probes/plan_success.py` on seed 0's run refitted with it: 8 of 30 imagined reach plans
+succeed in the simulator, as with the run's own predictor (8) and a refit of the same config (6): not adopted.
 
 Registered beside it, `unet`: the same encoder and decoder with skip connections (U-Net), each decoder level
 also reading the encoder's features at its resolution. Through the 64-d code alone the decoder must redraw the
