@@ -26,6 +26,20 @@ def _fit(cache: FitCache, pred, data, steps: int = 4):
     return cache.once(pred, (data, steps, 8), lambda: pred.fit(data, steps, 8), "predictor")
 
 
+class _Weights:
+    """The smallest part: a few numbers, their state, and a count of fits made (its fit is the subclass's)."""
+
+    def __init__(self) -> None:
+        self.w = torch.zeros(3)
+        self.made = 0
+
+    def state_dict(self):
+        return {"w": self.w.clone()}
+
+    def load_state_dict(self, s):
+        self.w = s["w"].clone()
+
+
 def test_a_fit_made_again_is_loaded_and_leaves_the_part_as_the_fit_does(tmp_path):
     cache, data = FitCache(tmp_path / "fits"), _data()
     made, twin = _predictor(), _predictor()
@@ -56,21 +70,12 @@ def test_a_fit_of_other_data_settings_or_state_is_made_not_loaded(tmp_path):
 
 
 def test_a_fit_that_draws_from_the_global_stream_is_loaded_only_from_the_same_state(tmp_path):
-    class Noisy:
+    class Noisy(_Weights):
         """A part whose fit draws from torch's process-wide stream."""
-
-        def __init__(self) -> None:
-            self.w = torch.zeros(3)
 
         def fit(self) -> float:
             self.w = self.w + torch.randn(3)
             return float(self.w.sum())
-
-        def state_dict(self):
-            return {"w": self.w.clone()}
-
-        def load_state_dict(self, s):
-            self.w = s["w"].clone()
 
     cache = FitCache(tmp_path / "fits")
     torch.manual_seed(0)
@@ -114,22 +119,12 @@ def test_a_run_that_needs_a_fit_another_is_making_waits_for_it_and_loads_it(tmp_
     import threading
     import time
 
-    class Slow:
-        def __init__(self) -> None:
-            self.w = torch.zeros(2)
-            self.made = 0
-
+    class Slow(_Weights):
         def fit(self) -> float:
             time.sleep(0.5)
             self.w = self.w + 1
             self.made += 1
             return float(self.w.sum())
-
-        def state_dict(self):
-            return {"w": self.w.clone()}
-
-        def load_state_dict(self, s):
-            self.w = s["w"].clone()
 
     cache = FitCache(tmp_path / "fits")
     first, second = Slow(), Slow()
@@ -139,5 +134,5 @@ def test_a_run_that_needs_a_fit_another_is_making_waits_for_it_and_loads_it(tmp_
     time.sleep(0.1)
     out["b"] = cache.once(second, ("same",), second.fit)
     maker.join()
-    assert out["a"] == (2.0, False) and out["b"] == (2.0, True)
+    assert out["a"] == (3.0, False) and out["b"] == (3.0, True)
     assert (first.made, second.made) == (1, 0) and torch.equal(second.w, first.w)
