@@ -164,6 +164,9 @@ def _salt() -> str:
     return digest(FORMAT, code.hexdigest(), torch.__version__, np.__version__, model, sorted(flags))
 
 
+_salt()  # at import, with the rest of the code: a source file edited under a running process does not rename its fits
+
+
 def _global_rng() -> dict[str, Any]:
     return {"torch": torch.get_rng_state(), "numpy": np.random.get_state(), "python": random.getstate()}
 
