@@ -136,3 +136,14 @@ def test_a_run_that_needs_a_fit_another_is_making_waits_for_it_and_loads_it(tmp_
     maker.join()
     assert out["a"] == (3.0, False) and out["b"] == (3.0, True)
     assert (first.made, second.made) == (1, 0) and torch.equal(second.w, first.w)
+
+
+def test_the_digest_names_contents_not_addresses():
+    def make(k):
+        return lambda x: (lambda y: x + y + k)  # a nested function: its repr would carry an address
+
+    assert digest(make(1)) == digest(make(1)) and digest(make(1)) != digest(make(2))
+    a, b = torch.zeros(3), torch.zeros(3)
+    assert digest({"x": a, "y": (1, 2)}) == digest({"y": (1, 2), "x": b.clone()})
+    assert digest([a, a]) != digest([a, b]), "one object met twice is not two equal objects"
+    assert digest(torch.zeros(3)) != digest(torch.zeros(3, dtype=torch.float64))

@@ -34,6 +34,7 @@ import logging
 import os
 import random
 import time
+import types
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any, TypeVar
@@ -139,7 +140,7 @@ class _Walker:
         elif hasattr(o, "__dict__") or hasattr(type(o), "__slots__"):
             self.put("object", type(o).__module__, type(o).__qualname__)
             if callable(o) and hasattr(o, "__code__"):  # a function or lambda: its code, defaults and closure
-                self.put(o.__code__.co_code, o.__code__.co_consts)
+                self.put(repr(_code(o.__code__)))
                 self.walk((o.__defaults__, [c.cell_contents for c in (o.__closure__ or ())]))
             attrs = dict(getattr(o, "__dict__", {}))
             for name in getattr(type(o), "__slots__", ()):
@@ -150,6 +151,11 @@ class _Walker:
                 self.walk(attrs[k])
         else:
             raise Unhashable(f"cannot name a {type(o).__module__}.{type(o).__qualname__} by its contents")
+
+
+def _code(c: types.CodeType) -> tuple:
+    """A function's bytecode and constants, nested functions' too, without the addresses their reprs carry."""
+    return c.co_code, tuple(_code(k) if isinstance(k, types.CodeType) else repr(k) for k in c.co_consts)
 
 
 @functools.cache
