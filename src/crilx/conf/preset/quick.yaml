@@ -5,8 +5,8 @@
 # experiments/quick_marker/sweep/NOTES.md); the replay settings below (four bias images, the predictor's skips, soft
 # labels, 1000 predictor steps) add about 9-12 minutes to each cril and cril_vae run: the five-seed sweep at them
 # took 235-278 min of two lanes on the AVX2-only machine by its runs' recorded walls, over the 3-hour aim
-# (experiments/quick_replay/NOTES.md); with fits made once (crilx.train.fit_cache) one seed is 86.6 run-minutes
-# against 104.6 on the same machine and day, about 217 min for five seeds (experiments/quick_replay/fit_cache/). Far
+# (experiments/quick_replay/NOTES.md); with fits made once (crilx.train.fit_cache) a seed is 83-87 run-minutes
+# against 102-105 on the same machine and day, about 214 min for five seeds (experiments/quick_replay/fit_cache/). Far
 # below the paper's budgets:
 # see preset=paper. The policy's 30 epochs (about 900-1100 updates a task) come from the measured curve of
 # single-task success against epochs in experiments/ceiling/.
