@@ -32,7 +32,6 @@ import hashlib
 import io
 import logging
 import os
-import random
 import time
 import types
 from collections.abc import Callable, Iterator, Mapping
@@ -45,6 +44,7 @@ from omegaconf import DictConfig, ListConfig, OmegaConf
 
 from crilx import machine
 from crilx.io import atomic_write_bytes
+from crilx.workspace import GlobalRng
 
 log = logging.getLogger(__name__)
 
@@ -173,16 +173,6 @@ def _salt() -> str:
 _salt()  # at import, with the rest of the code: a source file edited under a running process does not rename its fits
 
 
-def _global_rng() -> dict[str, Any]:
-    return {"torch": torch.get_rng_state(), "numpy": np.random.get_state(), "python": random.getstate()}
-
-
-def _set_global_rng(state: Mapping[str, Any]) -> None:
-    torch.set_rng_state(state["torch"])
-    np.random.set_state(state["numpy"])
-    random.setstate(state["python"])
-
-
 def _same(a: Any, b: Any) -> bool:
     return digest(a) == digest(b)
 
@@ -214,18 +204,19 @@ class FitCache:
         path = self.root / key[:2] / f"{key}.pt"
         with _exclusive(path.with_suffix(".lock"), name):
             entry = self._read(path)
-            if entry is not None and (entry["rng_before"] is None or _same(entry["rng_before"], _global_rng())):
+            rng = GlobalRng()  # the process-wide streams, as a checkpoint keeps them
+            if entry is not None and (entry["rng_before"] is None or _same(entry["rng_before"], rng.state_dict())):
                 load_fit_state(part, entry["state"])
                 if entry["rng_after"] is not None:
-                    _set_global_rng(entry["rng_after"])
+                    rng.load_state_dict(entry["rng_after"])
                 self.hits += 1
                 log.info("%s loaded from the fit cache (%s, made in %.0f s)", name, key[:12], entry["seconds"])
                 return entry["result"], True
-            before = _global_rng()
+            before = rng.state_dict()
             t0 = time.perf_counter()
             result = fit()
             seconds = time.perf_counter() - t0
-            after = _global_rng()
+            after = rng.state_dict()
             drew = not _same(before, after)
             entry = {"format": FORMAT, "name": name, "seconds": seconds, "result": result, "state": fit_state(part),
                      "rng_before": before if drew else None, "rng_after": after if drew else None}
