@@ -7,7 +7,7 @@ import pytest
 import torch
 
 from conftest import run_tiny, tiny_config
-from crilx.replay.cril import end_on_argmax, end_on_peak, end_on_peak_move, imagine
+from crilx.replay.cril import end_on_argmax, end_on_leg_cap, end_on_peak, end_on_peak_move, imagine, longest_runs
 from crilx.sim.actions import STOP
 
 
@@ -50,6 +50,37 @@ def test_peak_end_stops_where_p_stop_peaks_after_the_shortest_demonstration():
     assert lengths.tolist() == [4, 2, 4] and stops.tolist() == [False, True, False]
     lengths, stops = end_on_peak_move(p_stop, said, min_length=3)  # the peak's lengths, stop only where said
     assert lengths.tolist() == [4, 2, 3] and stops.tolist() == [False, True, False]
+
+
+def test_longest_runs_counts_each_action_in_a_row_within_an_episode_not_across_two():
+    actions = np.array([5, 5, 5, 3, 3, 0, 3, 3, 3, 3, 6, 0])  # two episodes: ends at 6 and 12
+    runs = longest_runs(actions, np.array([6, 12]))
+    assert runs.tolist() == [1, 0, 0, 4, 0, 3, 1]
+    assert longest_runs(np.array([3, 3]), np.array([1, 2])).tolist()[3] == 1  # episodes split a run
+
+
+def test_leg_cap_ends_where_a_move_would_run_longer_than_in_any_demonstration():
+    runs = np.array([1, 2, 2, 3, 0, 3, 2])  # the longest real runs: +x 2, +y 3, -z 2; -y never
+    actions = np.array([[5, 5, 5], [5, 5, 5], [6, 3, 6], [6, 3, 6], [6, 3, 4], [6, 3, 6]])  # (cap 6, 3 trajectories)
+    lengths, stops = np.array([6, 6, 3]), np.array([False, False, True])
+    capped, capped_stops = end_on_leg_cap(actions, lengths, stops, runs, min_length=1)
+    # first: -z for a third time on frame 5; second: +y a fourth time on frame 6; third: already ended at 3
+    assert capped.tolist() == [5, 6, 3] and capped_stops.tolist() == [True, True, True]
+    late, _ = end_on_leg_cap(actions, lengths, stops, runs, min_length=6)  # no end before the shortest demonstration
+    assert late.tolist() == [6, 6, 3]
+    never = np.array([[4], [1]])  # a move the task's demonstrations never make ends the trajectory at once
+    assert end_on_leg_cap(never, np.array([2]), np.array([False]), runs, min_length=1)[0].tolist() == [1]
+
+
+def test_imagined_trajectories_with_a_leg_cap_end_with_stop_where_the_leg_runs_too_long():
+    first = np.full((2, 64, 64, 3), 0, np.uint8)
+    runs = np.array([1, 3, 0, 0, 0, 0, 0])  # +x at most three times in a row
+    episodes = imagine(first, 0, _PeakingPolicy(), _BrightenPredictor(), cap=8, device=torch.device("cpu"),
+                       leg_runs=runs)
+    assert [a.tolist() for _, a in episodes] == [[1, 1, 1, STOP]] * 2
+    soft = imagine(first, 0, _PeakingPolicy(), _BrightenPredictor(), cap=8, device=torch.device("cpu"),
+                   leg_runs=runs, soft=True)
+    assert soft[0][2][-1].tolist() == np.eye(7)[STOP].tolist()
 
 
 class _PeakingPolicy(torch.nn.Module):
@@ -214,3 +245,16 @@ def test_an_unknown_labeller_is_refused_before_any_work(tmp_path):
 
     with pytest.raises(ConfigError, match="replay.labeller=oldest is unknown; allowed: previous, learned"):
         validate(tiny_config(tmp_path, "cril", "replay.labeller=oldest"))
+
+
+def test_a_cril_run_with_the_leg_cap_keeps_each_task_s_runs_and_replays_no_longer_leg(tmp_path):
+    plain = run_tiny(tmp_path / "a", "cril")
+    capped = run_tiny(tmp_path / "b", "cril", "budget.imagine_leg_cap=true")
+    assert capped["config"]["replay"]["leg_cap"] is True and plain["config"]["replay"]["leg_cap"] is False
+    assert plain["config_digest"] != capped["config_digest"]
+    saved = torch.load(tmp_path / "b" / "out" / "cril" / "checkpoints" / "stage1.pt", weights_only=False)
+    runs = saved["parts"]["strategy"]["runs"]
+    assert set(runs) == {0} and len(runs[0]) == 7 and runs[0][STOP] == 1  # one stop an episode, at its end
+    # the same imagined trajectories (stage 0 is the same), ended earlier where a leg ran too long
+    assert capped["replay_stats"][1]["replay_episodes"] == plain["replay_stats"][1]["replay_episodes"]
+    assert capped["replay_stats"][1]["replay_frames"] < plain["replay_stats"][1]["replay_frames"]

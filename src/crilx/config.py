@@ -81,6 +81,7 @@ class BudgetSchema:
     predictor_skips: bool = False
     soft_labels: bool = False
     imagine_end: str = "argmax"
+    imagine_leg_cap: bool = False
     scale: float = 1.0
     replay_steps_per: str = "stage"
 
@@ -178,6 +179,7 @@ class CRILReplaySchema(ReplaySchema):
     episode_factor: int = 1  # imagined trajectories per earlier task: k x the new task's demonstrations
     soft_labels: bool = False  # label imagined frames with the previous policy's distribution (distillation)
     labeller: str = "previous"  # a value of crilx.replay.cril.LABELLERS: who imagines and labels an earlier task
+    leg_cap: bool = False  # no imagined leg longer than the task's longest real one of that move
 
 
 @dataclass

@@ -73,6 +73,8 @@ NEUTRAL_SETTINGS: dict[str, Any] = {
     "predictor.skips": False,
     "predictor.weight_average": 0.0,
     "predictor.net_move": False,
+    "budget.imagine_leg_cap": False,
+    "replay.leg_cap": False,
 }
 
 # Settings that only an offline strategy (one stage over several tasks) reads: left out of every other run's digest

@@ -76,6 +76,8 @@ budget:
   imagine_end: argmax   # where cril's imagined trajectories end: argmax (the paper's: the first frame the policy
                         # says stop on, else the cap), peak (else where p(stop) peaks, labelled stop) or
                         # peak_move (ends there too, stop only where said; crilx.replay.cril)
+  imagine_leg_cap: false  # an imagined trajectory also ends, with stop, where a move would run longer in a row than
+                          # any of the task's demonstrations runs it (crilx.replay.cril.end_on_leg_cap); false: the paper's
   replay_steps_per: stage  # generator and predictor steps are a stage's (the paper's), or each task's that the
                            # models hold after the stage (task: k x the steps once they must draw k tasks;
                            # crilx.replay.generative.STEP_RULES)

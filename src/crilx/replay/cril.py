@@ -64,6 +64,51 @@ def end_on_peak_move(p_stop: np.ndarray, said_stop: np.ndarray, min_length: int)
 
 IMAGINATION_ENDS = {"argmax": end_on_argmax, "peak": end_on_peak, "peak_move": end_on_peak_move}
 
+
+def longest_runs(actions: np.ndarray, episode_ends: np.ndarray, num_actions: int = NUM_ACTIONS) -> np.ndarray:
+    """(num_actions,) int64: the most times each action was taken in a row within one episode (0: never taken).
+
+    Seven numbers a task, kept when it is learned, like its shortest and longest demonstration: what a leg of the
+    task's real trajectories never exceeds.
+    """
+    out = np.zeros(num_actions, dtype=np.int64)
+    start = 0
+    for end in np.asarray(episode_ends, dtype=np.int64):
+        a = np.asarray(actions[start:end], dtype=np.int64)
+        start = int(end)
+        if len(a) == 0:
+            continue
+        cut = np.flatnonzero(np.diff(a)) + 1  # where a new run begins
+        bounds = np.concatenate([[0], cut, [len(a)]])
+        for b0, b1 in zip(bounds[:-1], bounds[1:], strict=True):
+            out[a[b0]] = max(out[a[b0]], b1 - b0)
+    return out
+
+
+def end_on_leg_cap(actions: np.ndarray, lengths: np.ndarray, stops: np.ndarray, runs: np.ndarray,
+                   min_length: int) -> tuple[np.ndarray, np.ndarray]:
+    """Where an end rule ended each trajectory, or earlier, with stop, on the first frame (at or after the task's
+    shortest demonstration length) whose move would make its leg longer than any leg of that move in the task's
+    demonstrations (`runs`, from `longest_runs`).
+
+    Why: on an imagined frame nothing says the task is done (in the simulator Meta-World ends the episode the moment
+    it is), so the labelling policy goes on with the move it was making. Imagined reach episodes ran to the cap
+    with a descent of about 30 moves where no real descent runs more than 9 in a row; executed in the simulator, the
+    plans that succeed did so about 24 moves before their imagined end, and the policy trained on them skips the
+    level leg before the descent (experiments/replay/README.md, section 18).
+
+    actions: (cap, n) the move chosen on each frame; lengths, stops: (n,) from the end rule -> the same, capped.
+    """
+    cap, n = actions.shape
+    run = np.zeros(n, dtype=np.int64)
+    lengths, stops = lengths.copy(), stops.copy()
+    for t in range(cap):
+        run = np.where((t > 0) & (actions[t] == actions[max(t - 1, 0)]), run + 1, 1)
+        over = (run > runs[actions[t]]) & (t < lengths) & (t + 1 >= min_length)
+        lengths = np.where(over, t + 1, lengths)
+        stops = stops | over
+    return lengths, stops
+
 # who drives and labels an earlier task's imagined trajectories: "previous", the policy after the last stage (the
 # paper's: one policy, relabelling every earlier task each stage), or "learned", the policy as it stood when that
 # task was learned (a copy of its weights kept a task), so that a task's labels are not handed down through replay
@@ -73,7 +118,7 @@ LABELLERS = ("previous", "learned")
 @torch.inference_mode()
 def imagine(
     first: np.ndarray, task: int, policy: torch.nn.Module, predictor: Any, cap: int, device: torch.device,
-    end: str = "argmax", min_length: int = 1, soft: bool = False,
+    end: str = "argmax", min_length: int = 1, soft: bool = False, leg_runs: np.ndarray | None = None,
 ) -> list[tuple[np.ndarray, ...]]:
     """Roll out every first frame at once, the policy choosing each move and the predictor imagining the
     next frame; `end` (a key of IMAGINATION_ENDS) decides where each trajectory ends and whether its last
@@ -82,7 +127,8 @@ def imagine(
     first: (n, 64, 64, 3) uint8 -> n pairs (frames (T, 64, 64, 3) uint8, actions (T,) int64); with `soft`,
     triples that add each frame's label as the policy's distribution (T, NUM_ACTIONS) float32, shaped like the
     hard label: on a frame the trajectory goes on from, the moves' probabilities renormalised without stop; on
-    a frame it ends with stop, stop alone.
+    a frame it ends with stop, stop alone. `leg_runs` (the task's `longest_runs`): no leg longer than the task's
+    longest real one of that move (`end_on_leg_cap`), after whatever `end` decides.
     """
     if end not in IMAGINATION_ENDS:
         raise ValueError(f"imagination end '{end}' is unknown; allowed: {', '.join(IMAGINATION_ENDS)}")
@@ -118,6 +164,8 @@ def imagine(
     policy.train(was)
     f, a = frames.cpu().numpy(), actions.cpu().numpy()
     ln, stops = IMAGINATION_ENDS[end](p_stop.cpu().numpy(), said_stop.cpu().numpy(), min_length)
+    if leg_runs is not None:
+        ln, stops = end_on_leg_cap(a, ln, stops, np.asarray(leg_runs), min_length)
     q = None if probs is None else _move_distribution(probs.cpu().numpy())
     out: list[tuple[np.ndarray, ...]] = []
     for i in range(n):
@@ -147,7 +195,7 @@ class CRIL:
 
     def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int, length_margin: float,
                  imagine_end: str = "argmax", episode_factor: int = 1, soft_labels: bool = False,
-                 labeller: str = "previous") -> None:
+                 labeller: str = "previous", leg_cap: bool = False) -> None:
         """`episode_factor` k: each earlier task is replayed as k x (the new task's demonstrations) imagined
         trajectories (1: as many as a rehearsal memory holds, the parity rule). The policy's budget stays the same;
         more first frames only spread that budget over more of the generator's scenes. `soft_labels`: each imagined
@@ -155,7 +203,8 @@ class CRIL:
         likeliest move, so the new policy is taught how sure the old one was where an imagined frame is ambiguous.
         `labeller` (one of LABELLERS): with "learned", each earlier task is imagined and labelled by the policy as
         it was when that task was learned, its one real stage, instead of by a policy that has since learned it
-        again from replay only."""
+        again from replay only. `leg_cap`: no imagined leg longer than the task's longest real one of that move
+        (`end_on_leg_cap`)."""
         self.device = device
         self.generator, self.gen_budget = build_part(cfg, FRAME_GENERATOR, num_tasks, device, seed)
         self.predictor, self.pred_budget = build_part(cfg, PREDICTOR, num_tasks, device, seed + 7,
@@ -171,9 +220,11 @@ class CRIL:
         if labeller not in LABELLERS:
             raise ValueError(f"replay.labeller={labeller} is unknown; allowed: {', '.join(LABELLERS)}")
         self.labeller = labeller
+        self.leg_cap = bool(leg_cap)
         self.learned: dict[int, dict[str, torch.Tensor]] = {}  # labeller=learned: per task, the policy's weights
         self.caps: dict[int, int] = {}  # per learned task: the longest demonstration, the rollout cap
         self.shortest: dict[int, int] = {}  # per learned task: the shortest demonstration
+        self.runs: dict[int, list[int]] = {}  # per learned task: the longest run of each action (`longest_runs`)
 
     def before_task(self, ctx: StageContext) -> Trajectories:
         parts = []
@@ -181,7 +232,8 @@ class CRIL:
             first = self.generator.sample(self.episode_factor * ctx.new_episodes, task)
             cap = max(2, int(round(self.caps[task] * self.length_margin)))
             episodes = imagine(first, task, self._labeller(task, ctx.policy), self.predictor, cap, self.device,
-                               self.imagine_end, min(self.shortest.get(task, 1), cap), soft=self.soft_labels)
+                               self.imagine_end, min(self.shortest.get(task, 1), cap), soft=self.soft_labels,
+                               leg_runs=np.asarray(self.runs[task]) if self.leg_cap else None)
             parts.append(Trajectories.from_episodes(episodes, task, replayed=True))
         replay = Trajectories.concat(parts)
         save_replay_diagnostics(ctx.diag_dir, replay, ctx.task_names)
@@ -200,6 +252,8 @@ class CRIL:
         for task in ctx.tasks:
             lengths = real.of_task(task).lengths
             self.caps[task], self.shortest[task] = int(lengths.max()), int(lengths.min())
+            own = real.of_task(task)
+            self.runs[task] = longest_runs(own.actions, own.episode_ends).tolist()
             if self.labeller == "learned" and not ctx.last:
                 self.learned[task] = {k: v.detach().cpu().clone() for k, v in ctx.policy.state_dict().items()}
         if ctx.last:
@@ -218,13 +272,15 @@ class CRIL:
 
     def state_dict(self) -> dict[str, Any]:
         return {"generator": self.generator.state_dict(), "predictor": self.predictor.state_dict(),
-                "caps": dict(self.caps), "shortest": dict(self.shortest), "learned": dict(self.learned)}
+                "caps": dict(self.caps), "shortest": dict(self.shortest), "runs": dict(self.runs),
+                "learned": dict(self.learned)}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.generator.load_state_dict(state["generator"])
         self.predictor.load_state_dict(state["predictor"])
         self.caps = {int(k): int(v) for k, v in state["caps"].items()}
         self.shortest = {int(k): int(v) for k, v in state.get("shortest", {}).items()}
+        self.runs = {int(k): [int(x) for x in v] for k, v in state.get("runs", {}).items()}
         self.learned = {int(k): v for k, v in state.get("learned", {}).items()}
 
     def memory_bytes(self) -> int:

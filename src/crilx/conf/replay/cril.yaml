@@ -8,5 +8,6 @@ length_margin: 1.0      # rollout cap = margin x the task's longest demonstratio
 imagine_end: ${budget.imagine_end}   # where an imagined trajectory ends (crilx.replay.cril.IMAGINATION_ENDS)
 episode_factor: 1       # imagined trajectories per earlier task = factor x the new task's demonstrations (1: parity)
 soft_labels: ${budget.soft_labels}      # imagined frames labelled with the previous policy's distribution over moves, not its argmax
+leg_cap: ${budget.imagine_leg_cap}   # no imagined leg longer than the task's longest real one of that move
 labeller: previous      # who imagines and labels an earlier task: previous (the paper's: the policy after the last
                         # stage) or learned (the policy as it was when that task was learned; a copy a task kept)
