@@ -8,6 +8,7 @@ imagines the next frame, until the policy says stop or the task's length cap.
 from __future__ import annotations
 
 import copy
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -99,11 +100,11 @@ def end_on_leg_cap(actions: np.ndarray, lengths: np.ndarray, stops: np.ndarray, 
 
     actions: (cap, n) the move chosen on each frame; lengths, stops: (n,) from the end rule -> the same, capped.
     """
-    cap, n = actions.shape
-    run = np.zeros(n, dtype=np.int64)
     lengths, stops = lengths.copy(), stops.copy()
-    for t in range(cap):
-        run = np.where((t > 0) & (actions[t] == actions[max(t - 1, 0)]), run + 1, 1)
+    run = np.ones(actions.shape[1], dtype=np.int64)
+    for t in range(len(actions)):
+        if t > 0:
+            run = np.where(actions[t] == actions[t - 1], run + 1, 1)
         over = (run > runs[actions[t]]) & (t < lengths) & (t + 1 >= min_length)
         lengths = np.where(over, t + 1, lengths)
         stops = stops | over
@@ -118,7 +119,7 @@ LABELLERS = ("previous", "learned")
 @torch.inference_mode()
 def imagine(
     first: np.ndarray, task: int, policy: torch.nn.Module, predictor: Any, cap: int, device: torch.device,
-    end: str = "argmax", min_length: int = 1, soft: bool = False, leg_runs: np.ndarray | None = None,
+    end: str = "argmax", min_length: int = 1, soft: bool = False, leg_runs: Sequence[int] | None = None,
 ) -> list[tuple[np.ndarray, ...]]:
     """Roll out every first frame at once, the policy choosing each move and the predictor imagining the
     next frame; `end` (a key of IMAGINATION_ENDS) decides where each trajectory ends and whether its last
@@ -233,7 +234,7 @@ class CRIL:
             cap = max(2, int(round(self.caps[task] * self.length_margin)))
             episodes = imagine(first, task, self._labeller(task, ctx.policy), self.predictor, cap, self.device,
                                self.imagine_end, min(self.shortest.get(task, 1), cap), soft=self.soft_labels,
-                               leg_runs=np.asarray(self.runs[task]) if self.leg_cap else None)
+                               leg_runs=self.runs[task] if self.leg_cap else None)
             parts.append(Trajectories.from_episodes(episodes, task, replayed=True))
         replay = Trajectories.concat(parts)
         save_replay_diagnostics(ctx.diag_dir, replay, ctx.task_names)
@@ -250,9 +251,8 @@ class CRIL:
 
     def after_task(self, ctx: StageContext, real: Trajectories, mixed: Trajectories) -> dict[str, dict]:
         for task in ctx.tasks:
-            lengths = real.of_task(task).lengths
-            self.caps[task], self.shortest[task] = int(lengths.max()), int(lengths.min())
             own = real.of_task(task)
+            self.caps[task], self.shortest[task] = int(own.lengths.max()), int(own.lengths.min())
             self.runs[task] = longest_runs(own.actions, own.episode_ends).tolist()
             if self.labeller == "learned" and not ctx.last:
                 self.learned[task] = {k: v.detach().cpu().clone() for k, v in ctx.policy.state_dict().items()}
