@@ -37,6 +37,7 @@ BAD = [
      "train.weight_average=1.0 is invalid; allowed: a decay in [0, 1) (0: off)"),
     (["+method=cril", "budget.scale=0"], "budget.scale=0.0 is invalid; allowed: a number > 0"),
     (["+method=joint", "train.offline_mix=staged"], "train.offline_mix=staged is unknown; allowed: balanced, sequential"),
+    (["+method=cril", "train.lr_schedule=step"], "train.lr_schedule=step is unknown; allowed: constant, cosine"),
     (["+method=cril", "budget.imagine_end=soon"], "budget.imagine_end=soon is unknown; allowed: argmax, peak, peak_move"),
     (["+method=dgr", "generator.batch_std=std"],
      "generator.batch_std=std is unknown for generator=wgangp; allowed: none, mean, features"),

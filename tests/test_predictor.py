@@ -8,7 +8,7 @@ import torch
 
 from crilx.frames import to_tensor
 from crilx.models import PREDICTORS
-from crilx.models.predictor import motion_weighted_mse, net_moves
+from crilx.models.predictor import gradient_difference, motion_weighted_mse, net_moves
 from crilx.trajectories import Trajectories
 
 torch.set_num_threads(1)
@@ -284,6 +284,36 @@ def test_motion_weight_learns_the_motion_that_a_plain_mse_copies_away():
         errors[weight] = float((out - y).pow(2).mean(1)[moved].mean())
     copy = float((x - y).pow(2).mean(1)[moved].mean())
     assert errors[0.0] > 0.9 * copy and errors[20.0] < 0.9 * errors[0.0], (errors, copy)
+
+
+def test_gradient_difference_scores_edges_not_levels():
+    """Zero for the target and for the target a level brighter (its edges are the same); above zero for the
+    target blurred, whose edges are wider and weaker, and for the edge moved a pixel."""
+    target = torch.full((1, 3, 16, 16), -1.0)
+    target[..., :, 8:] = 1.0  # a vertical edge
+    blurred = target.clone()
+    blurred[..., :, 7:9] = 0.0
+    moved = torch.roll(target, 1, dims=-1)
+    assert gradient_difference(target, target) == 0
+    assert gradient_difference(target + 0.1, target) == pytest.approx(0.0, abs=1e-12)
+    assert gradient_difference(blurred, target) > 0 and gradient_difference(moved, target) > 0
+    with pytest.raises(ValueError, match="gdl_weight must be 0 or more"):
+        _build(gdl_weight=-1.0)
+
+
+def test_gdl_weight_adds_the_gradient_term_to_the_training_loss():
+    """Same data, seed and batches: with the term off the summary has no gradient figure; with it on the figure is
+    there and above zero, and the first update (the same squared error before it) differs, so the term trains."""
+    data = _moving_square(6, 6, seed=0)
+    nets = {}
+    for weight in (0.0, 1.0):
+        pred = _build(gdl_weight=weight)
+        summary = pred.fit(data, steps=1, batch_size=8)
+        assert ("gdl" in summary) == (weight > 0)
+        assert weight == 0 or summary["gdl"] > 0
+        assert all(torch.isfinite(p).all() for p in pred.net.parameters())
+        nets[weight] = pred.net
+    assert not all(torch.equal(a, b) for a, b in zip(nets[0.0].parameters(), nets[1.0].parameters()))
 
 
 def test_net_moves_sum_each_episodes_executed_moves_from_its_first_frame():

@@ -58,6 +58,7 @@ class TrainSchema:
     epochs: float | None = 100.0
     batch_size: int = 64
     lr: float = 1e-3
+    lr_schedule: str = "constant"  # a key of crilx.train.lr_schedule.LR_SCHEDULES
     curve_every: int = 100
     channels_last: bool = False
     bf16: bool = False
@@ -243,6 +244,7 @@ class EncDecSchema(FitSchema):
     anchor: bool = False
     skips: bool = False
     motion_weight: float = 0.0
+    gdl_weight: float = 0.0
     from_first: bool = False
     net_move: bool = False
     weight_average: float = 0.0

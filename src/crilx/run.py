@@ -62,8 +62,10 @@ def seed_everything(seed: int) -> None:
 # only if its value here means "as before" for good; a new setting that changes nothing by default is added here.
 NEUTRAL_SETTINGS: dict[str, Any] = {
     "predictor.motion_weight": 0.0,
+    "predictor.gdl_weight": 0.0,
     "predictor.from_first": False,
     "train.offline_mix": "balanced",
+    "train.lr_schedule": "constant",
     "data.env.object_marker": False,
     "replay.episode_factor": 1,
     "replay.soft_labels": False,
@@ -230,7 +232,8 @@ def build_parts(cfg: DictConfig, run_dir: Path, digest: str, experts: dict[str, 
     policy = POLICIES.build(policy_name, **policy_kwargs)
     trainer = PolicyTrainer(policy, cfg.train.lr, augment_cfg, device, seed=cfg.seed,
                             channels_last=cfg.train.channels_last, bf16=cfg.train.bf16,
-                            weight_average=cfg.train.weight_average)
+                            weight_average=cfg.train.weight_average,
+                            lr_schedule=cfg.train.get("lr_schedule", "constant"))  # absent from older runs' configs
     strategy = build_replay(cfg, len(tasks), device, seed=cfg.seed + 1)
 
     ckpt_dir = run_dir / "checkpoints"

@@ -79,6 +79,10 @@ def check_settings(cfg: DictConfig) -> None:
                           f"{', '.join(STEP_RULES)}")
 
     from crilx.continual import OFFLINE_MIXES
+    from crilx.train.lr_schedule import LR_SCHEDULES
+
+    if cfg.train.get("lr_schedule", "constant") not in LR_SCHEDULES:
+        raise ConfigError(f"train.lr_schedule={cfg.train.lr_schedule} is unknown; allowed: {', '.join(LR_SCHEDULES)}")
 
     if cfg.train.get("offline_mix", "balanced") not in OFFLINE_MIXES:
         raise ConfigError(f"train.offline_mix={cfg.train.offline_mix} is unknown; allowed: {', '.join(OFFLINE_MIXES)}")
@@ -100,7 +104,7 @@ def check_settings(cfg: DictConfig) -> None:
         if modes is not None and (modes < 1 or (modes > 1 and not bias)):
             raise ConfigError(f"{key}_modes={modes} is invalid; allowed: 1, or K > 1 with {key}=true "
                               "(K bias images a task)")
-    for key in ("input_noise", "motion_weight"):
+    for key in ("input_noise", "motion_weight", "gdl_weight"):
         if (cfg.get("predictor") or {}).get(key) is not None:
             _positive(cfg, f"predictor.{key}", allow_zero=True)
     pred = cfg.get("predictor") or {}

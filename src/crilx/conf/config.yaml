@@ -44,6 +44,8 @@ train:
   steps: null           # or a fixed number of updates per task instead (then epochs: null)
   batch_size: 64
   lr: 1.0e-3
+  lr_schedule: constant # the lr through each stage's updates: constant, or cosine (to 0 at the stage's end;
+                        # crilx.train.lr_schedule)
   curve_every: 100      # held-out accuracy on all learned tasks every K steps (forgetting curve)
   channels_last: false  # NHWC policy and batches (faster convolutions on CPU and GPU)
   bf16: false           # policy forward under bf16 autocast; only where bf16 is native (AMX, AVX-512 BF16, a GPU)

@@ -71,6 +71,13 @@ section 12). With both, what the frame shows and where the moves put the arm are
 by `experiments/replay/probes/plan_success.py` on seed 0's run refitted with it: 8 of 30 imagined reach plans
 succeed in the simulator, as with the run's own predictor (8) and a refit of the same config (6): not adopted.
 
+A ninth, off by default (`gdl_weight` g): the image-gradient difference loss of Mathieu et al. (2016) is added,
+g times, to the squared error: the squared difference between the absolute horizontal (and vertical) neighbour
+differences of the prediction and of the target. Under a squared error alone an uncertain edge is drawn as the
+mean of where it might be, a blur; the imagined arm's outline and the goal marker fade within some 20 fed-back
+frames, and the policy that labels the replay reads its moves off that outline. The gradient term is lowest
+where the prediction's edges are as sharp as the target's and in the same place.
+
 Registered beside it, `unet`: the same encoder and decoder with skip connections (U-Net), each decoder level
 also reading the encoder's features at its resolution. Through the 64-d code alone the decoder must redraw the
 arm's outline from a summary of the whole frame, and at a move's shift of a third of a pixel the arm smears
@@ -118,6 +125,14 @@ def motion_weighted_mse(pred: torch.Tensor, target: torch.Tensor, previous: torc
     moved = ((target - previous).abs().amax(1, keepdim=True) > MOVED).to(se.dtype)
     w = 1.0 + weight * moved
     return (se * w).sum() / (w.sum() * se.shape[1])
+
+
+def gradient_difference(pred: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """Mean squared difference of the absolute neighbour differences along x and along y of (B, C, H, W) frames
+    (Mathieu et al. 2016, with alpha 2): zero for a prediction whose edges are the target's."""
+    dx = (pred[..., :, 1:] - pred[..., :, :-1]).abs() - (target[..., :, 1:] - target[..., :, :-1]).abs()
+    dy = (pred[..., 1:, :] - pred[..., :-1, :]).abs() - (target[..., 1:, :] - target[..., :-1, :]).abs()
+    return dx.pow(2).mean() + dy.pow(2).mean()
 
 
 @dataclass(frozen=True)
@@ -237,6 +252,7 @@ class EncDecPredictor(Checkpointed):
         anchor: bool = False,  # the first frame blended back in where nothing moves (module docstring)
         skips: bool | None = None,  # U-Net skip connections (module docstring); None: the class's
         motion_weight: float = 0.0,  # extra weight on the pixels that move (module docstring)
+        gdl_weight: float = 0.0,  # weight of the gradient difference loss beside the squared error (module docstring)
         from_first: bool = False,  # every frame drawn from the first one and the net move (module docstring)
         net_move: bool = False,  # the net move read beside the current frame (module docstring)
         weight_average: float = 0.0,  # decay of the weights' moving average a fit ends on (module docstring)
@@ -253,6 +269,9 @@ class EncDecPredictor(Checkpointed):
         if not float(motion_weight) >= 0:
             raise ValueError(f"predictor motion_weight must be 0 or more, got {motion_weight}")
         self.motion_weight = float(motion_weight)
+        if not float(gdl_weight) >= 0:
+            raise ValueError(f"predictor gdl_weight must be 0 or more, got {gdl_weight}")
+        self.gdl_weight = float(gdl_weight)
         if not 0.0 <= float(weight_average) < 1.0:
             raise ValueError(f"predictor weight_average must lie in [0, 1), got {weight_average}")
         self.weight_average = float(weight_average)
@@ -340,15 +359,19 @@ class EncDecPredictor(Checkpointed):
             seen = x + self.input_noise * torch.randn(x.shape, generator=self.rng, device=self.device)
         targets = [uint8_to_float(data.frames[data.dst[idx + i]]) for i in range(k)]
         first = uint8_to_float(data.frames[data.first[idx]]) if self.net.anchor or self.net.from_first else None
-        loss = x.new_zeros(())
+        mse = gdl = x.new_zeros(())
         for i, (before, y) in enumerate(zip([x, *targets], targets, strict=False)):
             seen = self.net(seen, data.actions[idx + i], data.tasks[idx + i], first, data.moved[idx + i])
-            loss = loss + motion_weighted_mse(seen, y, before, self.motion_weight) / k
+            mse = mse + motion_weighted_mse(seen, y, before, self.motion_weight) / k
+            if self.gdl_weight:
+                gdl = gdl + gradient_difference(seen, y) / k
+        loss = mse + self.gdl_weight * gdl if self.gdl_weight else mse
         if not self.loop.update(loss, self.opt):
             return None
         if self._average is not None:
             self._average.update()
-        return {"mse": loss.detach(), "copy_mse": (x - targets[0]).pow(2).mean()}
+        out = {"mse": mse.detach(), "copy_mse": (x - targets[0]).pow(2).mean()}
+        return {**out, "gdl": gdl.detach()} if self.gdl_weight else out
 
     # -- use ---------------------------------------------------------------------
     def step(self, frames: torch.Tensor, actions: torch.Tensor, task_ids: torch.Tensor,

@@ -17,6 +17,7 @@ from crilx.frames import frames_to_device, uint8_to_float
 from crilx.train.augment import AugmentConfig, augment
 from crilx.train.fit_loop import FitLoop
 from crilx.train.guard import DivergenceGuard
+from crilx.train.lr_schedule import schedule
 from crilx.train.state import Checkpointed
 from crilx.train.weight_average import WeightAverage
 from crilx.trajectories import Trajectories
@@ -86,12 +87,13 @@ class PolicyTrainer(Checkpointed):
     moves it 1 - d of the way to the new weights) and ends the fit with the policy set to it: at a small
     budget the last weights sit at a random point of a noisy path, and a closed-loop policy pays for every
     wrong switch of axis on it (experiments/ceiling). The next fit starts from the averaged weights.
-    All three off is the trainer as it always was, bit for bit.
+    `lr_schedule` names how the learning rate moves through each fit (`crilx.train.lr_schedule`).
+    All off (and the constant schedule) is the trainer as it always was, bit for bit.
     """
 
     def __init__(
         self, policy: torch.nn.Module, lr: float, augment_cfg: AugmentConfig, device: torch.device, seed: int,
-        channels_last: bool = False, bf16: bool = False, weight_average: float = 0.0,
+        channels_last: bool = False, bf16: bool = False, weight_average: float = 0.0, lr_schedule: str = "constant",
     ) -> None:
         if not 0.0 <= weight_average < 1.0:
             raise ValueError(f"weight_average must lie in [0, 1), got {weight_average}")
@@ -104,6 +106,11 @@ class PolicyTrainer(Checkpointed):
         self.weight_average = weight_average
         self._average: WeightAverage | None = None
         self.optimizer = torch.optim.Adam(policy.parameters(), lr=lr)
+        schedule(lr_schedule)  # an unknown name fails here, not at the first update
+        self.lr_schedule = lr_schedule
+        self._fit_steps = 0  # the running fit's updates, which the schedule spans
+        self._base_lr: list[float] = []  # the optimiser's rates when the fit began (a resumed run's, rollbacks in)
+        self._base_scale = 1.0  # the guard's scale then
         self.augment_cfg = augment_cfg
         self.generator = torch.Generator(device=device).manual_seed(seed)
         self.guard = DivergenceGuard("policy", [policy], [self.optimizer])
@@ -144,8 +151,11 @@ class PolicyTrainer(Checkpointed):
         if self.weight_average:
             self._average = WeightAverage(self.policy, self.weight_average)
             finish = self._average.apply
+        self._fit_steps = steps
+        self._base_lr, self._base_scale = [g["lr"] for g in self.optimizer.param_groups], self.guard.lr_scale
         summary = self.loop.run(step, steps, batch_size, progress=progress, on_step=done, desc=desc, finish=finish)
         self._average = None
+        self._set_lr(1.0)  # between fits the optimiser holds the unscheduled rate, as a checkpoint stores it
         return {"final_loss": float(np.mean(losses[-20:])) if losses else None, **summary}
 
     def _train_step(
@@ -153,6 +163,7 @@ class PolicyTrainer(Checkpointed):
     ) -> dict[str, torch.Tensor] | None:
         """One cross-entropy update on an augmented, task-balanced batch; None when the guard rolled back.
         `actions`: (N,) class indices, or (N, A) label distributions (the same loss against soft targets)."""
+        self._set_lr(schedule(self.lr_schedule)(step, self._fit_steps))
         idx = sampler.sample(batch_size)
         x = augment(uint8_to_float(frames[idx]), self.augment_cfg, self.generator)
         loss = self._loss(x, actions[idx])
@@ -161,6 +172,12 @@ class PolicyTrainer(Checkpointed):
         if self._average is not None:
             self._average.update()
         return {"loss": loss.detach()}
+
+    def _set_lr(self, factor: float) -> None:
+        """The fit's starting rate times the schedule's factor, and halved for good by every rollback in the fit."""
+        rollbacks = self.guard.lr_scale / self._base_scale
+        for group, base in zip(self.optimizer.param_groups, self._base_lr, strict=True):
+            group["lr"] = base * factor * rollbacks
 
     def _loss(self, x: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
         """Cross-entropy of the policy on x in the trainer's memory format and precision (the bench times this too)."""

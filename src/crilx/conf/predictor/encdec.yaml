@@ -16,6 +16,8 @@ rollout_steps: ${budget.predictor_rollout_steps}   # predictions chained per tra
 anchor: ${budget.predictor_anchor}   # the first frame blended back in where nothing moves; see crilx.models.predictor
 skips: ${budget.predictor_skips}   # U-Net skip connections (the unet option); see crilx.models.predictor
 motion_weight: 0.0      # extra weight on the squared error of pixels that move (the arm); see crilx.models.predictor
+gdl_weight: 0.0         # weight of the image-gradient difference loss beside the squared error (sharper edges); see
+                        # crilx.models.predictor
 from_first: false       # every frame drawn from the first frame and the net move since it; see crilx.models.predictor
 net_move: false         # the net move since the first frame read beside the current frame; see crilx.models.predictor
 weight_average: 0.0     # decay of the weights' moving average a fit ends on (0: off); see crilx.models.predictor
