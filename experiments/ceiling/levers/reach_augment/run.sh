@@ -1,5 +1,5 @@
 #!/bin/bash
-# reach alone, quick preset, seeds 0-5, four arms: the preset; lr 2e-3 with a cosine decay to 0 over each stage
+# reach alone, quick preset, seeds 0-5, five arms: the preset; lr 2e-3; lr 2e-3 with a cosine decay to 0 over each stage
 # (train.lr_schedule=cosine); the policy's blur augmentation off; blur and random erasing off. Two runs at a time,
 # one thread each; rerun to resume.
 # usage: run.sh OUT   (then: python -m crilx.report.record OUT/ARM levers/reach_augment/ARM for each ARM, and
@@ -15,6 +15,7 @@ run() {  # seed arm overrides...
 queue() {
   for s in "$@"; do
     run $s preset
+    run $s lr2e-3 train.lr=2.0e-3
     run $s cosine_lr2e-3 train.lr=2.0e-3 train.lr_schedule=cosine
     run $s noblur policy.augment.blur_p=0
     run $s noblur_noerase policy.augment.blur_p=0 policy.augment.erasing_p=0
