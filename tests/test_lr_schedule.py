@@ -42,7 +42,7 @@ def test_the_constant_schedule_trains_exactly_as_the_trainer_without_one():
     """Against a trainer whose rate is never touched (the schedule's setter a no-op): the same loss and weights,
     bit for bit, so the constant schedule's per-update rate (start x 1 x rollbacks) is exactly the rate it was."""
     plain, constant = _trainer(), _trainer(lr_schedule="constant")
-    plain._set_lr = lambda factor: None  # the trainer as it was before schedules existed
+    plain._set_lr = lambda run, factor: None  # the trainer as it was before schedules existed
     a, b = plain.fit(_fake(100), 4, 8), constant.fit(_fake(100), 4, 8)
     assert a["final_loss"] == b["final_loss"]
     assert all(torch.equal(p, q) for p, q in zip(plain.policy.parameters(), constant.policy.parameters()))

@@ -78,6 +78,21 @@ def native_bf16(device: torch.device | str = "cpu") -> bool:
     return bool({"amx_bf16", "avx512_bf16"} & set(flags))
 
 
+@dataclass
+class _Fit:
+    """What one fit's updates read, made when it starts and dropped when it ends, so that nothing of a fit
+    outlives it on the trainer (a checkpoint between fits holds the trainer alone)."""
+
+    frames: torch.Tensor  # (N, 64, 64, 3) uint8 on the device
+    actions: torch.Tensor  # (N,) class indices, or (N, A) label distributions (the same loss against soft targets)
+    sampler: BalancedSampler
+    batch_size: int
+    steps: int  # the fit's updates, which the schedule spans
+    base_lr: list[float]  # the optimiser's rates when the fit began (a resumed run's, rollbacks in)
+    base_scale: float  # the guard's rate scale then
+    average: WeightAverage | None  # the weights' moving average the fit ends on (train.weight_average)
+
+
 class PolicyTrainer(Checkpointed):
     """Owns the policy's optimiser and random stream, so that a resumed run continues exactly.
 
@@ -104,13 +119,9 @@ class PolicyTrainer(Checkpointed):
         self.channels_last = channels_last
         self.bf16 = bf16
         self.weight_average = weight_average
-        self._average: WeightAverage | None = None
         self.optimizer = torch.optim.Adam(policy.parameters(), lr=lr)
-        schedule(lr_schedule)  # an unknown name fails here, not at the first update
+        self.schedule = schedule(lr_schedule)  # an unknown name fails here, not at the first update
         self.lr_schedule = lr_schedule
-        self._fit_steps = 0  # the running fit's updates, which the schedule spans
-        self._base_lr: list[float] = []  # the optimiser's rates when the fit began (a resumed run's, rollbacks in)
-        self._base_scale = 1.0  # the guard's scale then
         self.augment_cfg = augment_cfg
         self.generator = torch.Generator(device=device).manual_seed(seed)
         self.guard = DivergenceGuard("policy", [policy], [self.optimizer])
@@ -146,37 +157,30 @@ class PolicyTrainer(Checkpointed):
             if on_step is not None:
                 on_step(step, losses[-1])
 
-        step = partial(self._train_step, frames, actions, sampler, batch_size)
-        finish = None
-        if self.weight_average:
-            self._average = WeightAverage(self.policy, self.weight_average)
-            finish = self._average.apply
-        self._fit_steps = steps
-        self._base_lr, self._base_scale = [g["lr"] for g in self.optimizer.param_groups], self.guard.lr_scale
-        summary = self.loop.run(step, steps, batch_size, progress=progress, on_step=done, desc=desc, finish=finish)
-        self._average = None
-        self._set_lr(1.0)  # between fits the optimiser holds the unscheduled rate, as a checkpoint stores it
+        run = _Fit(frames, actions, sampler, batch_size, steps, [g["lr"] for g in self.optimizer.param_groups],
+                   self.guard.lr_scale, WeightAverage(self.policy, self.weight_average) if self.weight_average else None)
+        finish = run.average.apply if run.average is not None else None
+        summary = self.loop.run(partial(self._train_step, run), steps, batch_size, progress=progress, on_step=done,
+                                desc=desc, finish=finish)
+        self._set_lr(run, 1.0)  # between fits the optimiser holds the unscheduled rate, as a checkpoint stores it
         return {"final_loss": float(np.mean(losses[-20:])) if losses else None, **summary}
 
-    def _train_step(
-        self, frames: torch.Tensor, actions: torch.Tensor, sampler: BalancedSampler, batch_size: int, step: int
-    ) -> dict[str, torch.Tensor] | None:
-        """One cross-entropy update on an augmented, task-balanced batch; None when the guard rolled back.
-        `actions`: (N,) class indices, or (N, A) label distributions (the same loss against soft targets)."""
-        self._set_lr(schedule(self.lr_schedule)(step, self._fit_steps))
-        idx = sampler.sample(batch_size)
-        x = augment(uint8_to_float(frames[idx]), self.augment_cfg, self.generator)
-        loss = self._loss(x, actions[idx])
+    def _train_step(self, run: _Fit, step: int) -> dict[str, torch.Tensor] | None:
+        """One cross-entropy update on an augmented, task-balanced batch; None when the guard rolled back."""
+        self._set_lr(run, self.schedule(step, run.steps))
+        idx = run.sampler.sample(run.batch_size)
+        x = augment(uint8_to_float(run.frames[idx]), self.augment_cfg, self.generator)
+        loss = self._loss(x, run.actions[idx])
         if not self.loop.update(loss, self.optimizer):
             return None
-        if self._average is not None:
-            self._average.update()
+        if run.average is not None:
+            run.average.update()
         return {"loss": loss.detach()}
 
-    def _set_lr(self, factor: float) -> None:
+    def _set_lr(self, run: _Fit, factor: float) -> None:
         """The fit's starting rate times the schedule's factor, and halved for good by every rollback in the fit."""
-        rollbacks = self.guard.lr_scale / self._base_scale
-        for group, base in zip(self.optimizer.param_groups, self._base_lr, strict=True):
+        rollbacks = self.guard.lr_scale / run.base_scale
+        for group, base in zip(self.optimizer.param_groups, run.base_lr, strict=True):
             group["lr"] = base * factor * rollbacks
 
     def _loss(self, x: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
