@@ -50,17 +50,18 @@ def summary(label: str, frames: np.ndarray, real_xy: np.ndarray | None) -> np.nd
     return xy
 
 
-src = Path(sys.argv[1])
-stage = int(sys.argv[2]) if len(sys.argv) > 2 else 1
-n = int(sys.argv[3]) if len(sys.argv) > 3 else 200
-torch.set_num_threads(1)
-cfg, parts = restore(src, stage)
-train, held = quick_split("reach-v3")
-real = np.concatenate([np.asarray(train.first_frames()), np.stack([f[0] for f, _ in held])])
-print(f"{src} at stage {stage}; CPU: {describe()['cpu']}\n")
-print("| first frames | frames | share with a goal | share with two or more | goal pixels | spread row, col (px) "
-      "| to the nearest real goal: median (90th pct) px |")
-print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
-real_xy = summary("real (20 training + 5 held-out)", real, None)
-torch.manual_seed(0)
-summary(f"generated, stage {stage}", np.asarray(parts.strategy.generator.sample(n, 0)), real_xy)
+if __name__ == "__main__":
+    src = Path(sys.argv[1])
+    stage = int(sys.argv[2]) if len(sys.argv) > 2 else 1
+    n = int(sys.argv[3]) if len(sys.argv) > 3 else 200
+    torch.set_num_threads(1)
+    cfg, parts = restore(src, stage)
+    train, held = quick_split("reach-v3")
+    real = np.concatenate([np.asarray(train.first_frames()), np.stack([f[0] for f, _ in held])])
+    print(f"{src} at stage {stage}; CPU: {describe()['cpu']}\n")
+    print("| first frames | frames | share with a goal | share with two or more | goal pixels | spread row, col (px) "
+          "| to the nearest real goal: median (90th pct) px |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
+    real_xy = summary("real (20 training + 5 held-out)", real, None)
+    torch.manual_seed(0)
+    summary(f"generated, stage {stage}", np.asarray(parts.strategy.generator.sample(n, 0)), real_xy)
