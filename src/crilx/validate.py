@@ -104,14 +104,14 @@ def check_settings(cfg: DictConfig) -> None:
         if modes is not None and (modes < 1 or (modes > 1 and not bias)):
             raise ConfigError(f"{key}_modes={modes} is invalid; allowed: 1, or K > 1 with {key}=true "
                               "(K bias images a task)")
-    for key in ("input_noise", "motion_weight", "gdl_weight"):
-        if (cfg.get("predictor") or {}).get(key) is not None:
-            _positive(cfg, f"predictor.{key}", allow_zero=True)
     pred = cfg.get("predictor") or {}
+    for key in ("input_noise", "motion_weight", "gdl_weight"):
+        if pred.get(key) is not None:
+            _positive(cfg, f"predictor.{key}", allow_zero=True)
     if pred.get("net_move") and pred.get("from_first"):
         raise ConfigError("predictor.net_move=true is invalid with predictor.from_first=true, which already reads the "
                           "net move; allowed: one of them")
-    average = (cfg.get("predictor") or {}).get("weight_average")
+    average = pred.get("weight_average")
     if average is not None and not 0.0 <= average < 1.0:
         raise ConfigError(f"predictor.weight_average={average} is invalid; allowed: a decay in [0, 1) (0: off)")
     factor = (cfg.get("replay") or {}).get("episode_factor")
