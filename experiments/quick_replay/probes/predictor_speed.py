@@ -12,7 +12,7 @@ import time
 
 import torch
 
-from crilx.bench.run import _fake, _flops
+from crilx.bench.run import _fake, _flops, _rate
 from crilx.machine import describe
 from crilx.models.registry import PREDICTORS
 
@@ -29,9 +29,7 @@ def fit_rate(k: int, data) -> str:
     pred = build(k)
     pred.fit(data, 3, 32)
     flops = _flops(lambda: pred.fit(data, 1, 32))
-    t = time.perf_counter()
-    pred.fit(data, 60, 32)
-    dt = (time.perf_counter() - t) / 60
+    dt = 1 / _rate(60, lambda: pred.fit(data, 60, 32))  # seconds a step
     return f"fit, rollout {k}: {dt * 1000:.1f} ms a step, {flops / 1e9:.2f} GFLOP a step, {flops / dt / 1e9:.1f} GFLOP/s"
 
 

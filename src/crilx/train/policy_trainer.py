@@ -121,7 +121,6 @@ class PolicyTrainer(Checkpointed):
         self.weight_average = weight_average
         self.optimizer = torch.optim.Adam(policy.parameters(), lr=lr)
         self.schedule = schedule(lr_schedule)  # an unknown name fails here, not at the first update
-        self.lr_schedule = lr_schedule
         self.augment_cfg = augment_cfg
         self.generator = torch.Generator(device=device).manual_seed(seed)
         self.guard = DivergenceGuard("policy", [policy], [self.optimizer])
