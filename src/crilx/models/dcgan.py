@@ -143,7 +143,11 @@ class TaskBias(nn.Module):
         self.register_buffer("is_set", torch.zeros(num_tasks, dtype=torch.bool))
 
     def forward(self, pre: torch.Tensor, task: torch.Tensor, mode: torch.Tensor | None = None) -> torch.Tensor:
-        return pre + self.bias[task * self.modes + (0 if mode is None else mode)]
+        # index_select, not bias[rows]: the latter's backward scatters with accumulation, whose sums over repeated
+        # rows come in a thread-dependent order on a multi-threaded CPU (a fit then differs run to run); this one
+        # adds them in batch order, the order one thread uses, so both give the same bits
+        rows = task * self.modes + (0 if mode is None else mode)
+        return pre + torch.index_select(self.bias, 0, rows)
 
     def mode_of(self, z0: torch.Tensor) -> torch.Tensor | None:
         """z0 (B,) standard normal -> (B,) the bias image each sample starts from, uniform over the K; None with

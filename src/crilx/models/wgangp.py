@@ -113,8 +113,9 @@ def group_std(h: torch.Tensor, group: torch.Tensor) -> torch.Tensor:
     member = one_hot(inv, len(ids))  # (B, G)
     count = member.sum(0).clamp_min(1.0)[:, None]
     mean = member.T @ h / count
-    var = member.T @ (h - mean[inv]).pow(2) / count
-    return (var + 1e-8).sqrt()[inv]
+    # index_select for the rows' gathers: its backward is deterministic on a multi-threaded CPU (TaskBias.forward)
+    var = member.T @ (h - torch.index_select(mean, 0, inv)).pow(2) / count
+    return torch.index_select((var + 1e-8).sqrt(), 0, inv)
 
 
 class ConditionalCritic(nn.Module):
