@@ -20,7 +20,9 @@ class CNNPolicy(nn.Module):
     """frames (B, 3, 64, 64) float in [-1, 1] -> logits (B, 7).
 
     Convs of `channels` with `kernels` ('same' padding, ReLU, 2x2 max-pool after each),
-    then fully connected layers `hidden` and the action head.
+    then fully connected layers `hidden` and the action head. Each conv is pooled before its ReLU: the same
+    function and the same gradients to the bit (max and ReLU commute, and a window whose max is not positive
+    passes no gradient either way), with the ReLU and its backward on a quarter of the pixels.
     """
 
     extra_channels = 0  # input channels beside RGB (CoordConv adds two)
@@ -39,7 +41,7 @@ class CNNPolicy(nn.Module):
         layers: list[nn.Module] = []
         c_in = 3 + self.extra_channels
         for c, k in zip(channels, kernels):
-            layers += [nn.Conv2d(c_in, c, k, padding=k // 2), nn.ReLU(inplace=True), nn.MaxPool2d(2)]
+            layers += [nn.Conv2d(c_in, c, k, padding=k // 2), nn.MaxPool2d(2), nn.ReLU(inplace=True)]
             c_in = c
         self.features = nn.Sequential(*layers)
         side = frame_size // 2 ** len(channels)

@@ -43,8 +43,8 @@ def random_erasing(x: torch.Tensor, p: float, scale: tuple[float, float], g: tor
     in_c = (cols >= left[:, None]) & (cols < (left + side)[:, None])
     on = torch.rand(b, generator=g, device=dev) < p
     mask = (in_r[:, :, None] & in_c[:, None, :] & on[:, None, None])[:, None]
-    fill = torch.rand(x.shape, generator=g, device=dev) * 2 - 1
-    return torch.where(mask, fill, x)
+    fill = torch.rand(x.shape, generator=g, device=dev).mul_(2).sub_(1)
+    return torch.where(mask, fill, x, out=fill)
 
 
 def colour_jitter(x: torch.Tensor, strength: float, g: torch.Generator) -> torch.Tensor:
@@ -52,30 +52,34 @@ def colour_jitter(x: torch.Tensor, strength: float, g: torch.Generator) -> torch
     b = x.shape[0]
     dev = x.device
     f = lambda: _uniform(b, 1 - strength, 1 + strength, g, dev)[:, None, None, None]  # noqa: E731
-    y = (x + 1) / 2
-    y = y * f()
+    y = x.add(1).div_(2)  # one new tensor, the rest in place: the same operations in the same order
+    y.mul_(f())
     mean = y.mean(dim=(1, 2, 3), keepdim=True)
-    y = (y - mean) * f() + mean
+    y.sub_(mean).mul_(f()).add_(mean)
     grey = y.mean(dim=1, keepdim=True)
-    y = (y - grey) * f() + grey
-    return y.clamp(0, 1) * 2 - 1
+    y.sub_(grey).mul_(f()).add_(grey)
+    return y.clamp_(0, 1).mul_(2).sub_(1)
 
 
 def gaussian_blur(x: torch.Tensor, p: float, sigma: tuple[float, float], g: torch.Generator) -> torch.Tensor:
-    """Separable 5-tap blur with a per-image sigma, in a share `p` of the images (depthwise conv, one call)."""
+    """Separable 5-tap blur with a per-image sigma, in a share `p` of the images (depthwise conv, one call over
+    the images drawn for it: each image's channels are their own groups, so leaving the others out changes no bit)."""
     b, c, h, w = x.shape
     dev = x.device
     s = _uniform(b, *sigma, g, dev)
+    on = torch.rand(b, generator=g, device=dev) < p
+    picked = on.nonzero().squeeze(1)
+    n = len(picked)
+    if n == 0:
+        return x
     taps = torch.arange(-2, 3, device=dev, dtype=x.dtype)
-    k = torch.exp(-(taps[None, :] ** 2) / (2 * s[:, None] ** 2))
-    k = k / k.sum(dim=1, keepdim=True)  # (B, 5)
-    kc = k.repeat_interleave(c, dim=0)  # (B*C, 5)
-    y = x.reshape(1, b * c, h, w)
-    y = F.conv2d(F.pad(y, (2, 2, 0, 0), mode="replicate"), kc[:, None, None, :], groups=b * c)
-    y = F.conv2d(F.pad(y, (0, 0, 2, 2), mode="replicate"), kc[:, None, :, None], groups=b * c)
-    y = y.reshape(b, c, h, w)
-    on = (torch.rand(b, generator=g, device=dev) < p)[:, None, None, None]
-    return torch.where(on, y, x)
+    k = torch.exp(-(taps[None, :] ** 2) / (2 * s[picked, None] ** 2))
+    k = k / k.sum(dim=1, keepdim=True)  # (n, 5)
+    kc = k.repeat_interleave(c, dim=0)  # (n*C, 5)
+    y = x[picked].reshape(1, n * c, h, w)
+    y = F.conv2d(F.pad(y, (2, 2, 0, 0), mode="replicate"), kc[:, None, None, :], groups=n * c)
+    y = F.conv2d(F.pad(y, (0, 0, 2, 2), mode="replicate"), kc[:, None, :, None], groups=n * c)
+    return x.index_copy(0, picked, y.reshape(n, c, h, w))
 
 
 def random_shift(x: torch.Tensor, pad: int, g: torch.Generator) -> torch.Tensor:
@@ -100,7 +104,7 @@ def augment(x: torch.Tensor, cfg: AugmentConfig, g: torch.Generator) -> torch.Te
     if cfg.blur_p > 0:
         x = gaussian_blur(x, cfg.blur_p, cfg.blur_sigma, g)
     if cfg.noise_std > 0:
-        x = (x + torch.randn(x.shape, generator=g, device=x.device) * cfg.noise_std).clamp(-1, 1)
+        x = torch.randn(x.shape, generator=g, device=x.device).mul_(cfg.noise_std).add_(x).clamp_(-1, 1)
     if cfg.erasing_p > 0:
         x = random_erasing(x, cfg.erasing_p, cfg.erasing_scale, g)
     return x
