@@ -224,5 +224,26 @@ def test_blur_touches_only_the_images_drawn_for_it_and_blurs_each_as_if_alone():
         g = torch.Generator().manual_seed(0)  # replay the draws: this image's sigma, with p=1 it alone is blurred
         sigma = (torch.rand(16, generator=g) * 0.5 + 0.5)[i].item()
         alone = gaussian_blur(x[i : i + 1], 1.0, (sigma, sigma), torch.Generator())
-        assert torch.allclose(alone[0], y[i], atol=1e-6)
+        assert torch.equal(alone[0], y[i])  # each image's channels are their own groups of the depthwise conv
         assert y[i].std() < x[i].std()  # smoother
+
+
+def test_augment_keeps_the_layout_the_policy_has_always_read():
+    """The policy's convs pick their kernel by the input's memory layout, so a layout change is a change of bits:
+    the frames come channels-last from `uint8_to_float`, and each step returns the layout it always did."""
+    from crilx.frames import uint8_to_float
+    from crilx.train.augment import AugmentConfig, augment
+
+    x = uint8_to_float(torch.randint(0, 255, (8, 64, 64, 3), dtype=torch.uint8))
+    assert x.is_contiguous(memory_format=torch.channels_last)
+    plain = {"erasing_p": 0.0, "jitter": 0.0, "noise_std": 0.0, "blur_p": 0.0}
+    cases = {
+        "the paper's": ({}, "contiguous"),  # random erasing last: a fresh tensor
+        "jitter and noise": ({**plain, "jitter": 0.05, "noise_std": 0.02}, "channels_last"),  # x's own layout
+        "blur drawn for none": ({**plain, "blur_p": 1e-9}, "contiguous"),
+        "blur drawn for all": ({**plain, "blur_p": 1.0}, "contiguous"),
+    }
+    for name, (cfg, layout) in cases.items():
+        y = augment(x, AugmentConfig(**cfg), torch.Generator().manual_seed(0))
+        fmt = torch.contiguous_format if layout == "contiguous" else torch.channels_last
+        assert y.is_contiguous(memory_format=fmt), name

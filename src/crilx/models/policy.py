@@ -19,10 +19,10 @@ POLICIES: Registry[nn.Module] = Registry("policy")
 class CNNPolicy(nn.Module):
     """frames (B, 3, 64, 64) float in [-1, 1] -> logits (B, 7).
 
-    Convs of `channels` with `kernels` ('same' padding, ReLU, 2x2 max-pool after each),
-    then fully connected layers `hidden` and the action head. Each conv is pooled before its ReLU: the same
-    function and the same gradients to the bit (max and ReLU commute, and a window whose max is not positive
-    passes no gradient either way), with the ReLU and its backward on a quarter of the pixels.
+    Convs of `channels` with `kernels` ('same' padding, then a 2x2 max-pool and a ReLU after each),
+    then fully connected layers `hidden` and the action head. The paper's order is ReLU then pool; pooling first
+    is the same function with the same gradients to the bit (max and ReLU commute, and a window whose max is not
+    positive passes no gradient either way), with the ReLU and its backward on a quarter of the pixels.
     """
 
     extra_channels = 0  # input channels beside RGB (CoordConv adds two)

@@ -44,7 +44,7 @@ def random_erasing(x: torch.Tensor, p: float, scale: tuple[float, float], g: tor
     on = torch.rand(b, generator=g, device=dev) < p
     mask = (in_r[:, :, None] & in_c[:, None, :] & on[:, None, None])[:, None]
     fill = torch.rand(x.shape, generator=g, device=dev).mul_(2).sub_(1)
-    return torch.where(mask, fill, x, out=fill)
+    return torch.where(mask, fill, x)
 
 
 def colour_jitter(x: torch.Tensor, strength: float, g: torch.Generator) -> torch.Tensor:
@@ -71,7 +71,7 @@ def gaussian_blur(x: torch.Tensor, p: float, sigma: tuple[float, float], g: torc
     picked = on.nonzero().squeeze(1)
     n = len(picked)
     if n == 0:
-        return x
+        return x.contiguous()  # the layout the blur has always returned: the next convs' kernels follow it
     taps = torch.arange(-2, 3, device=dev, dtype=x.dtype)
     k = torch.exp(-(taps[None, :] ** 2) / (2 * s[picked, None] ** 2))
     k = k / k.sum(dim=1, keepdim=True)  # (n, 5)
@@ -79,7 +79,7 @@ def gaussian_blur(x: torch.Tensor, p: float, sigma: tuple[float, float], g: torc
     y = x[picked].reshape(1, n * c, h, w)
     y = F.conv2d(F.pad(y, (2, 2, 0, 0), mode="replicate"), kc[:, None, None, :], groups=n * c)
     y = F.conv2d(F.pad(y, (0, 0, 2, 2), mode="replicate"), kc[:, None, :, None], groups=n * c)
-    return x.index_copy(0, picked, y.reshape(n, c, h, w))
+    return x.contiguous().index_copy(0, picked, y.reshape(n, c, h, w))
 
 
 def random_shift(x: torch.Tensor, pad: int, g: torch.Generator) -> torch.Tensor:
@@ -104,7 +104,7 @@ def augment(x: torch.Tensor, cfg: AugmentConfig, g: torch.Generator) -> torch.Te
     if cfg.blur_p > 0:
         x = gaussian_blur(x, cfg.blur_p, cfg.blur_sigma, g)
     if cfg.noise_std > 0:
-        x = torch.randn(x.shape, generator=g, device=x.device).mul_(cfg.noise_std).add_(x).clamp_(-1, 1)
+        x = x.add(torch.randn(x.shape, generator=g, device=x.device).mul_(cfg.noise_std)).clamp_(-1, 1)
     if cfg.erasing_p > 0:
         x = random_erasing(x, cfg.erasing_p, cfg.erasing_scale, g)
     return x
