@@ -214,7 +214,7 @@ def test_random_shift_moves_the_picture_and_keeps_its_shape():
 
 
 def test_blur_touches_only_the_images_drawn_for_it_and_blurs_each_as_if_alone():
-    from crilx.train.augment import gaussian_blur
+    from crilx.train.augment import _uniform, gaussian_blur
 
     x = torch.rand(16, 3, 64, 64, generator=torch.Generator().manual_seed(1)) * 2 - 1
     y = gaussian_blur(x, 0.5, (0.5, 1.0), torch.Generator().manual_seed(0))
@@ -222,7 +222,7 @@ def test_blur_touches_only_the_images_drawn_for_it_and_blurs_each_as_if_alone():
     assert 0 < sum(changed) < len(x)  # some images drawn, some not; the undrawn ones kept to the bit
     for i in [i for i, c in enumerate(changed) if c]:
         g = torch.Generator().manual_seed(0)  # replay the draws: this image's sigma, with p=1 it alone is blurred
-        sigma = (torch.rand(16, generator=g) * 0.5 + 0.5)[i].item()
+        sigma = _uniform(16, 0.5, 1.0, g, x.device)[i].item()
         alone = gaussian_blur(x[i : i + 1], 1.0, (sigma, sigma), torch.Generator())
         assert torch.equal(alone[0], y[i])  # each image's channels are their own groups of the depthwise conv
         assert y[i].std() < x[i].std()  # smoother

@@ -79,7 +79,8 @@ def gaussian_blur(x: torch.Tensor, p: float, sigma: tuple[float, float], g: torc
     y = x[picked].reshape(1, n * c, h, w)
     y = F.conv2d(F.pad(y, (2, 2, 0, 0), mode="replicate"), kc[:, None, None, :], groups=n * c)
     y = F.conv2d(F.pad(y, (0, 0, 2, 2), mode="replicate"), kc[:, None, :, None], groups=n * c)
-    return x.contiguous().index_copy(0, picked, y.reshape(n, c, h, w))
+    out = x.clone(memory_format=torch.contiguous_format)  # one copy, in the layout the blur has always returned
+    return out.index_copy_(0, picked, y.reshape(n, c, h, w))
 
 
 def random_shift(x: torch.Tensor, pad: int, g: torch.Generator) -> torch.Tensor:
