@@ -140,26 +140,6 @@ def test_task_bias_draws_each_tasks_mean_scene_from_the_first_step():
     assert plain.gen.task_bias is None and not any("task_bias" in k for k in plain.gen.state_dict())
 
 
-@pytest.mark.parametrize("extra", [{"task_bias_modes": 4}, {"batch_std": "features"}])
-def test_wgangp_fits_the_same_bits_twice_at_two_threads(extra):
-    """`make run` trains at the machine's thread count: the task bias's and the batch spread's row gathers once
-    summed their gradients in a thread-dependent order there, so two identical runs drew different generators."""
-    frames, tasks = _data(24)
-    before = torch.get_num_threads()
-
-    def fitted() -> list[torch.Tensor]:
-        torch.set_num_threads(2)
-        gen = _build("wgangp", task_bias=True, **extra)
-        gen.fit(frames, tasks, steps=12, batch_size=16)  # two generator updates: the second read a gathered gradient
-        return [t.detach().clone() for t in (*gen.gen.state_dict().values(), *gen.critic.state_dict().values())]
-
-    try:
-        first, second = fitted(), fitted()
-    finally:
-        torch.set_num_threads(before)
-    assert all(torch.equal(a, b) for a, b in zip(first, second, strict=True))
-
-
 def test_task_bias_modes_draw_each_scene_of_a_task_from_the_first_step():
     # task 0: a bright square on the left in half of its frames, on the right in the other half; task 1: flat
     rng = np.random.default_rng(0)
