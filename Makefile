@@ -9,6 +9,7 @@ SWEEP   ?= quick
 METHODS ?= cril,joint,tdgr,cril_vae,dgr,finetune,rehearsal
 SEEDS   ?= 0,1,2,3,4
 OUT     ?= multirun
+ARGS    ?=
 
 .PHONY: help setup system-deps run test test-all smoke sweep record paper-tables ceiling bench lint format clean
 
@@ -39,9 +40,9 @@ test: setup  ## the test suite (CPU, a few minutes)
 smoke: setup  ## every method on the smoke preset, two seeds, in parallel
 	$(BIN)/crilx +method=$(METHODS) preset=smoke seed=0,1 hydra/launcher=joblib -m
 
-sweep: setup  ## the quick reproduction: seven methods x five seeds, two runs at a time, one core each (rerun resumes)
+sweep: setup  ## the quick reproduction: seven methods x five seeds, two runs at a time, one core each (rerun resumes); ARGS: overrides for every run
 	$(BIN)/crilx seed=$(SEEDS) +method=$(METHODS) preset=$(SWEEP) threads=1 eval.workers=1 progress=false \
-		out_root=$(OUT) hydra/launcher=joblib hydra.launcher.n_jobs=2 -m
+		out_root=$(OUT) hydra/launcher=joblib hydra.launcher.n_jobs=2 $(ARGS) -m
 
 record: setup  ## copy finished runs' results.json from $(OUT)/$(SWEEP) into the committed record experiments/$(SWEEP)/runs
 	$(BIN)/python -m crilx.report.record $(OUT)/$(SWEEP) experiments/$(SWEEP)/runs
