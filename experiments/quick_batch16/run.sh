@@ -1,6 +1,6 @@
 #!/bin/bash
 # The quick sweep (`make sweep`: seven methods x five seeds, two runs at a time, one torch thread each) with the
-# policy trained on batches of 16 (train.batch_size; the preset's is 32) at the same 30 epochs.
+# policy trained on batches of 16 (train.batch_size: the quick preset's since the record was whole, 32 before) at the same 30 epochs.
 # usage: run.sh OUT   (rerun to resume: finished runs are skipped), then
 #   python -m crilx.report.record OUT/quick experiments/quick_batch16/runs
 #   crilx-report experiments/quick_batch16/runs --out experiments/quick_batch16

@@ -8,8 +8,10 @@
 # (experiments/quick_replay/NOTES.md); with fits made once (crilx.train.fit_cache) a seed is 83-87 run-minutes
 # against 102-105 on the same machine and day, about 214 min for five seeds (experiments/quick_replay/fit_cache/). Far
 # below the paper's budgets:
-# see preset=paper. The policy's 30 epochs (about 900-1100 updates a task) come from the measured curve of
-# single-task success against epochs in experiments/ceiling/.
+# see preset=paper. The policy's 30 epochs come from the measured curve of single-task success against epochs in
+# experiments/ceiling/; at batches of 16 they are about 1,800-2,200 updates a task over the same samples as 30 epochs
+# at 32 (experiments/quick_batch16/: the seven-method, five-seed sweep at this preset, about 94 run-minutes a seed
+# on the AVX2-only AMD EPYC with the fit cache, about 235 min for five seeds at two runs at a time).
 preset:
   name: quick
 task_sequence:
@@ -23,7 +25,11 @@ data:
 train:
   epochs: 30
   steps: null
-  batch_size: 32
+  batch_size: 16  # twice the updates over the same samples, at no more cost a sample on the AVX2 AMD EPYC
+                  # (experiments/ceiling/probes/batch_cost.txt): reach alone 0.79 -> 0.91 (six seeds,
+                  # experiments/ceiling/README.md, "Batches of 16"); the offline model 0.940 -> 0.971, reach 0.86 ->
+                  # 0.92, rehearsal 0.969 -> 0.980, cril 0.816 -> 0.829, five seeds, AVX2 AMD EPYC
+                  # (experiments/quick_batch16/NOTES.md)
   curve_every: 100
   weight_average: 0.99  # end each stage on the moving average of the weights: steadies closed-loop success
                         # (experiments/quick/NOTES.md); every method alike
