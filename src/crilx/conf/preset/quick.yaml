@@ -11,7 +11,8 @@
 # see preset=paper. The policy's 30 epochs come from the measured curve of single-task success against epochs in
 # experiments/ceiling/; at batches of 16 they are about 1,800-2,200 updates a task over the same samples as 30 epochs
 # at 32 (experiments/quick_batch16/: the seven-method, five-seed sweep at this preset, about 94 run-minutes a seed
-# on the AVX2-only AMD EPYC with the fit cache, about 235 min for five seeds at two runs at a time).
+# on the AVX2-only AMD EPYC with the fit cache, about 235 min for five seeds at two runs at a time, estimated from
+# its runs' walls; measured by `make sweep` on a 2-core AVX-512 AMD EPYC: 102.5 min, experiments/quick_batch16/avx512/).
 preset:
   name: quick
 task_sequence:
