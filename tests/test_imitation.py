@@ -156,8 +156,24 @@ def test_ceiling_table_reads_success_intervals_and_end_reasons(tmp_path):
     twice = ceiling.table(cells, ceiling.paper_order(["drawer-open-v3", "my-task", "reach-v3", "drawer-open-v3"]))
     assert [line.split(" | ")[0] for line in twice.splitlines()[2:]] == ["| reach-v3", "| drawer-open-v3"]
     assert ceiling.paper_order(["my-task", "drawer-open-v3", "reach-v3"]) == ["reach-v3", "drawer-open-v3", "my-task"]
+    assert "seeds" not in text  # one seed a cell: the table as it always was
     with pytest.raises(ValueError, match="one task"):
         ceiling.cell_of(load_run(tmp_path / "not_a_ceiling_run" / "results.json"))
+
+
+def test_ceiling_table_pools_every_seed_of_a_cell(tmp_path):
+    """Seeds of one task spread by 0.1-0.3 at 20 demonstrations: a cell pools their episodes, not the first seed's."""
+    second = _results("reach-v3", 20, ["success"] * 12 + ["cap"] * 18, seed=1)
+    second["accuracy"] = [[0.7]]
+    _write(tmp_path, "s0", _results("reach-v3", 20, ["success"] * 27 + ["stop", "cap", "cap"]))
+    _write(tmp_path, "s1", second)
+    _write(tmp_path, "d0", _results("drawer-open-v3", 20, ["success"] * 30))
+    text = ceiling.table(ceiling.collect(tmp_path), ["reach-v3", "drawer-open-v3"])
+    assert "20: seeds" in text.splitlines()[0]
+    reach, drawer = text.splitlines()[2], text.splitlines()[3]
+    # 39 of 60 episodes, Wilson interval of the pooled count; accuracy the seeds' mean; ends summed
+    assert "| 0.800 | 0.65 [0.52, 0.76] | 39/1/20 | 0,1 |" in reach
+    assert drawer.endswith("| 30/0/0 | 0 |")
 
 
 def test_ceiling_cli_trains_each_task_alone_records_and_resumes(tmp_path, capsys):

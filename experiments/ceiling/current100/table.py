@@ -11,8 +11,10 @@ from crilx.report.ceiling import collect, paper_order, table
 
 here = Path(__file__).parent
 height_first = {"coffee-button-v3", "window-open-v3"}
-cells = [c for c in collect(here.parent / "marker" / "runs") if c.demos == 20 and c.task not in height_first]
-cells += [c for c in collect(here.parent / "height_first" / "runs") if c.demos == 20 and c.task in height_first]
+cells = [c for c in collect(here.parent / "marker" / "runs")
+         if c.demos == 20 and c.seed == 0 and c.task not in height_first]
+cells += [c for c in collect(here.parent / "height_first" / "runs")
+          if c.demos == 20 and c.seed == 0 and c.task in height_first]
 cells += [c for c in collect(here / "runs") if c.demos == 100]
 text = table(cells, paper_order(c.task for c in cells))
 atomic_write_text(here / "ceiling.md", text)

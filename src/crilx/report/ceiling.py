@@ -70,12 +70,48 @@ def collect(root: Path) -> list[CeilingCell]:
     return [cell_of(r) for r in runs if r.complete and len(r.tasks) == 1]
 
 
-def _fmt_success(c: CeilingCell) -> str:
+@dataclass(frozen=True)
+class PooledCell:
+    """Every seed recorded of one task at one number of demonstrations: a single run spreads by 0.1-0.3 in
+    success between seeds at 20 demonstrations, so a cell read from one seed says little; the episodes pool (each
+    an independent reset), the accuracy is the seeds' mean."""
+
+    task: str
+    demos: int
+    seeds: tuple[int, ...]
+    accuracy: float
+    ends: tuple[str, ...]
+    first: CeilingCell  # the lowest seed's run: the expert and the demonstrations' lengths are read from it
+
+    @property
+    def successes(self) -> int:
+        return self.ends.count("success")
+
+    @property
+    def success(self) -> float:
+        return self.successes / len(self.ends) if self.ends else float("nan")
+
+
+def pool(cells: Iterable[CeilingCell]) -> dict[tuple[str, int], PooledCell]:
+    """(task, demos) -> the pooled cell of every seed recorded there."""
+    groups: dict[tuple[str, int], list[CeilingCell]] = {}
+    for c in cells:
+        groups.setdefault((c.task, c.demos), []).append(c)
+    out = {}
+    for key, group in groups.items():
+        group.sort(key=lambda c: c.seed)
+        out[key] = PooledCell(task=key[0], demos=key[1], seeds=tuple(c.seed for c in group),
+                              accuracy=sum(c.accuracy for c in group) / len(group),
+                              ends=tuple(e for c in group for e in c.ends), first=group[0])
+    return out
+
+
+def _fmt_success(c: PooledCell) -> str:
     ci = wilson(c.successes, len(c.ends))
     return f"{c.success:.2f} [{ci[0]:.2f}, {ci[1]:.2f}]" if ci else "—"
 
 
-def _ends(c: CeilingCell) -> str:
+def _ends(c: PooledCell) -> str:
     return "/".join(str(c.ends.count(k)) for k in ("success", "stop", "cap"))
 
 
@@ -87,20 +123,20 @@ def paper_order(tasks: Iterable[str]) -> list[str]:
 
 
 def table(cells: Iterable[CeilingCell], task_order: Sequence[str] | None = None) -> str:
-    """Markdown: a row per task, a column group per number of demonstrations (the lowest seed recorded)."""
-    cells = list(cells)
-    first_seed = min((c.seed for c in cells), default=0)
-    cells = [c for c in cells if c.seed == first_seed]
-    by = {(c.task, c.demos): c for c in cells}
-    tasks = list(dict.fromkeys(task_order or (c.task for c in cells)))  # a task named twice is still one row
+    """Markdown: a row per task, a column group per number of demonstrations, each cell pooled over every seed
+    recorded (`pool`); where any cell holds more than one seed, each group also says which seeds."""
+    by = pool(cells)
+    tasks = list(dict.fromkeys(task_order or (k[0] for k in by)))  # a task named twice is still one row
     tasks = [t for t in tasks if any(k[0] == t for k in by)]
-    sizes = sorted({c.demos for c in cells})
+    sizes = sorted({k[1] for k in by})
+    several = any(len(c.seeds) > 1 for c in by.values())
     head = ["task", "expert", f"demo length mean [min, max] (paper: {PAPER_LENGTHS[0]} to {PAPER_LENGTHS[1]})"]
     for n in sizes:
         head += [f"{n} demos: accuracy", f"{n}: success [95%]", f"{n}: ends s/stop/cap"]
+        head += [f"{n}: seeds"] if several else []
     lines = ["| " + " | ".join(head) + " |", "| " + " | ".join(["---"] + ["---:"] * (len(head) - 1)) + " |"]
     for t in tasks:
-        first = next(by[(t, n)] for n in sizes if (t, n) in by)
+        first = next(by[(t, n)].first for n in sizes if (t, n) in by)
         d = first.demo_lengths
         length = f"{d['length_mean']:.1f} [{d['length_min']}, {d['length_max']}]" if d else "—"
         expert = f"{first.expert:.2f}" if first.expert is not None else "—"
@@ -108,6 +144,7 @@ def table(cells: Iterable[CeilingCell], task_order: Sequence[str] | None = None)
         for n in sizes:
             c = by.get((t, n))
             row += [f"{c.accuracy:.3f}", _fmt_success(c), _ends(c)] if c else ["", "", ""]
+            row += [(",".join(map(str, c.seeds)) if c else "")] if several else []
         lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
 
