@@ -162,6 +162,29 @@ def test_the_goal_marker_lands_on_the_goal_where_it_is_in_view():
         assert _changed_pixels(a, b) == mark.sum()  # and nothing else changed
 
 
+def test_the_first_frame_draws_this_episodes_goal():
+    """Meta-World's reset moves the goal site after its last forward pass: the reset frame must show the goal where
+    this episode has it (the first step's frame, whose goal the step's forward pass placed), not an earlier one."""
+    from crilx.sim.render import project_sphere
+
+    def centre(mask):
+        return np.argwhere(mask).mean(0)
+
+    now, stale = (DiscreteEnv(t, EnvSettings(goal_marker=True, forward_at_reset=f)) for t, f in
+                  (("reach-v3", True), ("reach-v3", False)))
+    off = []
+    for seed in range(4):
+        first = now.reset(seed)
+        u, v, _ = project_sphere(now.env.model, now.env.data, now.renderer.camera.fixedcamid, now.renderer._goal, 64)
+        target = np.asarray(now.env._target_pos)  # the goal Meta-World judges success against
+        np.testing.assert_allclose(now.env.data.site_xpos[now.renderer._goal], target, atol=1e-9)
+        assert np.abs(centre(_marker_pixels(first)) - (v, u)).max() < 1.0
+        after, _ = now.step(1)  # +x: the gripper moves, the goal does not
+        assert np.abs(centre(_marker_pixels(after)) - centre(_marker_pixels(first))).max() < 0.5
+        off.append(np.abs(centre(_marker_pixels(stale.reset(seed))) - centre(_marker_pixels(first))).max())
+    assert max(off) > 2  # without the forward pass the reset frame draws the goal elsewhere
+
+
 def test_the_goal_marker_shows_the_goal_the_gripper_covers():
     """At the end of an expert episode the gripper sits over reach's goal: plain frames lose it, marked ones not."""
     from crilx.experts.base import make_expert, run_expert

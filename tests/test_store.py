@@ -65,6 +65,7 @@ def test_key_changes_with_every_setting():
         dataclasses.replace(base, dart_noise=0.2),
         dataclasses.replace(base, env=EnvSettings(goal_marker=True)),
         dataclasses.replace(base, env=EnvSettings(object_marker=True)),
+        dataclasses.replace(base, env=EnvSettings(forward_at_reset=False)),
     ]
     keys = {v.key() for v in variants}
     assert len(keys) == len(variants) and base.key() not in keys
@@ -72,9 +73,12 @@ def test_key_changes_with_every_setting():
     assert DemoSpec.from_dict(base.as_dict()) == base
     # noise-free specs keep the key they had before dart_noise existed
     legacy = {k: v for k, v in base.as_dict().items() if k != "dart_noise"}
-    legacy["env"] = {k: v for k, v in legacy["env"].items() if k not in ("goal_marker", "object_marker")}  # and before the markers
+    legacy["env"] = {k: v for k, v in legacy["env"].items()
+                     if k not in ("goal_marker", "object_marker", "forward_at_reset")}  # and before the markers
     blob = json.dumps({"format": 1, **legacy}, sort_keys=True)
-    assert base.key() == __import__("hashlib").sha256(blob.encode()).hexdigest()[:16]
+    before = __import__("hashlib").sha256(blob.encode()).hexdigest()[:16]
+    # the data whose first frames drew an earlier episode's goal keeps its key; the redrawn data has its own
+    assert dataclasses.replace(base, env=EnvSettings(forward_at_reset=False)).key() == before != base.key()
 
 
 def test_spec_rejects_bad_values():

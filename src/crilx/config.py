@@ -36,6 +36,7 @@ class EnvSchema:
     msaa_samples: int = 0
     goal_marker: bool = False
     object_marker: bool = False
+    forward_at_reset: bool = True
 
 
 @dataclass

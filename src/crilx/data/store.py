@@ -92,6 +92,8 @@ class DemoSpec:
             del d["env"]["goal_marker"]  # so do frames without the goal marker
         if not d["env"].get("object_marker"):
             del d["env"]["object_marker"]  # and without the object marker
+        if not d["env"].get("forward_at_reset"):
+            del d["env"]["forward_at_reset"]  # and the data whose first frames drew an earlier episode's goal
         blob = json.dumps({"format": STORE_FORMAT, **d}, sort_keys=True)
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
