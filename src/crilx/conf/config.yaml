@@ -38,7 +38,7 @@ data:
     msaa_samples: 0     # anti-aliasing; off: 2.4x faster under OSMesa, and the reach goal is still 4-6 pixels
     goal_marker: false  # draw the goal site (green) over the arm that hides it; reach's decisive frames need it
     object_marker: false  # draw the task's object (blue) over the arm that hides it: push, sweep, sweep-into
-    forward_at_reset: true  # the first frame draws this episode's goal, not an earlier one's (crilx.sim.env)
+    forward_at_reset: true  # the first frame draws this episode's goal and object, not an earlier one's (crilx.sim.env)
 
 train:
   epochs: 100           # policy budget per task: passes over the new task's demonstrations (same for every method)

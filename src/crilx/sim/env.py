@@ -27,11 +27,11 @@ class EnvSettings:
     goal_marker: bool = False  # the goal site drawn over the arm that hides it (crilx.sim.render.FrameRenderer)
     object_marker: bool = False  # the task's object (Meta-World's first `_get_pos_objects`) drawn as a blue dot over
                                  # the arm that hides it: the puck of push, sweep and sweep-into is 0-3 pixels in view
-    forward_at_reset: bool = True  # recompute the scene's positions after Meta-World's reset, which moves the goal
-                                   # site after its last forward pass: without it the first frame of every episode
-                                   # draws the goal (and its marker) where an earlier placement left it, pixels from
-                                   # this episode's goal on reach, push, drawer-open and sweep-into; false: the data
-                                   # recorded before this setting existed
+    forward_at_reset: bool = True  # recompute the scene's positions after Meta-World's reset, which places the goal
+                                   # site (and the drawer, window and faucet bodies) after its last forward pass:
+                                   # without it the first frame of every episode draws them where an earlier placement
+                                   # left them, 3-4 px (up to 10) from where they are (experiments/ceiling/reset_goal.md);
+                                   # false: the data recorded before this setting existed
 
 
 class DiscreteEnv:
@@ -89,9 +89,9 @@ class DiscreteEnv:
         self.env.seed(int(seed))
         self.obs, self.info = self.env.reset()
         if self.settings.forward_at_reset:
-            # Meta-World's reset writes the goal site's place into the model after its last forward pass, so the
-            # data still holds the goal where an earlier placement left it until the first step; bodies and the
-            # gripper are current (set_state runs a forward pass), and a forward pass changes no state
+            # Meta-World's reset writes the goal site's place (and, on drawer-open, window-open and faucet-open, the
+            # object's body) into the model after its last forward pass, so until the first step the data holds them
+            # where an earlier placement left them; a forward pass recomputes positions and changes no state
             self._mujoco.mj_forward(self.env.model, self.env.data)
         self.info = {"success": False}
         return self.render()
