@@ -54,10 +54,13 @@ def open_loop(predictor, frames: np.ndarray, actions: np.ndarray, moves: int, ta
     return np.stack(out)
 
 
-def restore(run: Path, stage: int):
+def restore(run: Path, stage: int, data_env: dict | None = None):
     """A saved run's parts as they were right after `stage` (its config, its checkpoint of that stage only, copied
-    aside so the run is left alone): (config, RunParts)."""
+    aside so the run is left alone): (config, RunParts). `data_env`: settings of `data.env` to read the run's
+    demonstrations under instead (e.g. `forward_at_reset=False`, the first frames a run made before it recorded)."""
     cfg = OmegaConf.load((sorted((run / ".hydra").glob("*/config.yaml")) or [run / ".hydra" / "config.yaml"])[-1])
+    if data_env:
+        cfg = OmegaConf.merge(cfg, {"data": {"env": data_env}})
     with tempfile.TemporaryDirectory() as tmp:
         (Path(tmp) / "checkpoints").mkdir()
         for p in (run / "checkpoints").glob(f"stage{stage}.*"):
