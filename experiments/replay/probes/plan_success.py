@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import torch
 from omegaconf import OmegaConf
-from rollout import restore
+from rollout import plan_succeeds, restore
 
 from crilx.eval.success import eval_seeds, policy_actor
 from crilx.frames import to_tensor
@@ -58,17 +58,8 @@ eps = imagine(first, 0, policy, predictor, cap, torch.device("cpu"), strategy.im
               min(strategy.shortest[0], cap), soft=strategy.soft_labels)
 
 
-def plan_success(seed: int, actions: np.ndarray) -> bool:
-    env.reset(seed)
-    for a in actions:
-        if int(a) == STOP:
-            break
-        if env.step(int(a))[1]:
-            return True
-    return False
 
-
-ok = np.array([plan_success(s, e[1]) for s, e in zip(seeds, eps, strict=True)])
+ok = np.array([plan_succeeds(env, s, e[1]) for s, e in zip(seeds, eps, strict=True)])
 act = policy_actor(policy, torch.device("cpu"), cfg.eval.get("stop_threshold"))
 closed = [rollout(env, act, s, cap) for s in seeds]
 with torch.inference_mode():

@@ -14,7 +14,7 @@ from crilx.config import compose_config
 from crilx.data.store import DemoStore
 from crilx.frames import float_to_uint8, to_tensor
 from crilx.run import build_parts, expert_versions
-from crilx.sim.actions import MOVES
+from crilx.sim.actions import MOVES, STOP
 from crilx.sources import spec_for_task
 
 YS, XS = np.mgrid[:64, :64]
@@ -67,3 +67,14 @@ def restore(run: Path, stage: int, data_env: dict | None = None):
             shutil.copy(p, Path(tmp) / "checkpoints" / p.name)
         saved = torch.load(Path(tmp) / "checkpoints" / f"stage{stage}.pt", weights_only=False, map_location="cpu")
         return cfg, build_parts(cfg, Path(tmp), saved["config_digest"], expert_versions(cfg))
+
+
+def plan_succeeds(env, seed: int, actions: np.ndarray) -> bool:
+    """Execute a move sequence open loop from the reset `seed` (up to its first stop): does Meta-World flag success?"""
+    env.reset(seed)
+    for a in actions:
+        if int(a) == STOP:
+            break
+        if env.step(int(a))[1]:
+            return True
+    return False

@@ -18,13 +18,13 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from rollout import open_loop, restore
+from rollout import open_loop, plan_succeeds, restore
 
 from crilx.eval.success import eval_seeds, policy_actor
 from crilx.frames import to_tensor
 from crilx.machine import describe
 from crilx.replay.cril import imagine
-from crilx.sim.actions import NAMES, STOP
+from crilx.sim.actions import NAMES
 from crilx.sim.env import DiscreteEnv, EnvSettings
 from crilx.sim.rollout import rollout
 from crilx.train.policy_trainer import PolicyTrainer
@@ -70,15 +70,6 @@ env = DiscreteEnv(TASK, EnvSettings(**cfg.data.env))
 first = np.stack([env.reset(s) for s in seeds])
 
 
-def plan_success(seed: int, actions: np.ndarray) -> bool:
-    env.reset(seed)
-    for a in actions:
-        if int(a) == STOP:
-            break
-        if env.step(int(a))[1]:
-            return True
-    return False
-
 
 def names_expert(p: torch.nn.Module, data: Trajectories) -> dict[int, float]:
     with torch.inference_mode():
@@ -95,7 +86,7 @@ print("| --- | ---: | ---: | ---: | --- |")
 for name, p in arms.items():
     eps = imagine(first, 0, p, predictor, cap, torch.device("cpu"), strategy.imagine_end,
                   min(strategy.shortest[0], cap), soft=strategy.soft_labels)
-    ok = sum(plan_success(s, e[1]) for s, e in zip(seeds, eps, strict=True))
+    ok = sum(plan_succeeds(env, s, e[1]) for s, e in zip(seeds, eps, strict=True))
     act = policy_actor(p, torch.device("cpu"), cfg.eval.get("stop_threshold"))
     closed = sum(rollout(env, act, s, cap).success for s in seeds)
     real, twin = names_expert(p, held_t), names_expert(p, held_twins)

@@ -19,8 +19,22 @@ from crilx.report.paper import PAPER_TASKS
 PAPER_LENGTHS = (23, 124)
 
 
+class _Ends:
+    """Success read off a cell's episode end reasons (`ends`), as Meta-World flagged each episode."""
+
+    ends: tuple[str, ...]
+
+    @property
+    def successes(self) -> int:
+        return self.ends.count("success")
+
+    @property
+    def success(self) -> float:
+        return self.successes / len(self.ends) if self.ends else float("nan")
+
+
 @dataclass(frozen=True)
-class CeilingCell:
+class CeilingCell(_Ends):
     """One single-task run: `task`, trained on `demos` demonstrations (seed `seed`)."""
 
     task: str
@@ -33,14 +47,6 @@ class CeilingCell:
     demo_lengths: dict[str, float]
     epochs: float
     seconds: float
-
-    @property
-    def successes(self) -> int:
-        return self.ends.count("success")
-
-    @property
-    def success(self) -> float:
-        return self.successes / len(self.ends) if self.ends else float("nan")
 
 
 def cell_of(run: Run) -> CeilingCell:
@@ -71,7 +77,7 @@ def collect(root: Path) -> list[CeilingCell]:
 
 
 @dataclass(frozen=True)
-class PooledCell:
+class PooledCell(_Ends):
     """Every seed recorded of one task at one number of demonstrations: a single run spreads by 0.1-0.3 in
     success between seeds at 20 demonstrations, so a cell read from one seed says little; the episodes pool (each
     an independent reset), the accuracy is the seeds' mean."""
@@ -82,14 +88,6 @@ class PooledCell:
     accuracy: float
     ends: tuple[str, ...]
     first: CeilingCell  # the lowest seed's run: the expert and the demonstrations' lengths are read from it
-
-    @property
-    def successes(self) -> int:
-        return self.ends.count("success")
-
-    @property
-    def success(self) -> float:
-        return self.successes / len(self.ends) if self.ends else float("nan")
 
 
 def pool(cells: Iterable[CeilingCell]) -> dict[tuple[str, int], PooledCell]:
