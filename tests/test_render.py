@@ -173,7 +173,7 @@ def test_the_first_frame_draws_this_episodes_goal():
     now, stale = (DiscreteEnv(t, EnvSettings(goal_marker=True, forward_at_reset=f)) for t, f in
                   (("reach-v3", True), ("reach-v3", False)))
     off = []
-    for seed in range(4):
+    for seed in range(4):  # resets in a row, as a run makes them: each one's stale goal is an earlier one's
         first = now.reset(seed)
         u, v, _ = project_sphere(now.env.model, now.env.data, now.renderer.camera.fixedcamid, now.renderer._goal, 64)
         target = np.asarray(now.env._target_pos)  # the goal Meta-World judges success against
@@ -182,6 +182,8 @@ def test_the_first_frame_draws_this_episodes_goal():
         after, _ = now.step(1)  # +x: the gripper moves, the goal does not
         assert np.abs(centre(_marker_pixels(after)) - centre(_marker_pixels(first))).max() < 0.5
         off.append(np.abs(centre(_marker_pixels(stale.reset(seed))) - centre(_marker_pixels(first))).max())
+    now.close()
+    stale.close()
     assert max(off) > 2  # without the forward pass the reset frame draws the goal elsewhere
 
 
