@@ -187,6 +187,24 @@ def test_the_first_frame_draws_this_episodes_goal():
     assert max(off) > 2  # without the forward pass the reset frame draws the goal elsewhere
 
 
+@pytest.mark.parametrize("task", ["drawer-open-v3", "faucet-open-v3"])
+def test_the_first_frame_draws_this_episodes_object(task):
+    """On drawer-open and faucet-open Meta-World's reset moves the object's body after its last forward pass too: the
+    reset frame must be the frame of the scene as it stands (one more forward pass redraws nothing)."""
+    import mujoco
+
+    now, stale = DiscreteEnv(task), DiscreteEnv(task, EnvSettings(forward_at_reset=False))
+    changed = []
+    for seed in range(3):
+        first = now.reset(seed)
+        mujoco.mj_forward(now.env.model, now.env.data)
+        np.testing.assert_array_equal(first, now.render())
+        changed.append(_changed_pixels(stale.reset(seed), first))
+    now.close()
+    stale.close()
+    assert max(changed) > 20  # without the forward pass the object is drawn where an earlier reset left it
+
+
 def test_the_goal_marker_shows_the_goal_the_gripper_covers():
     """At the end of an expert episode the gripper sits over reach's goal: plain frames lose it, marked ones not."""
     from crilx.experts.base import make_expert, run_expert

@@ -91,8 +91,8 @@ class DiscreteEnv:
         if self.settings.forward_at_reset:
             # Meta-World's reset writes the goal site's place (and, on drawer-open, window-open and faucet-open, the
             # object's body) into the model after its last forward pass, so until the first step the data holds them
-            # where an earlier placement left them; a forward pass recomputes them and moves nothing (the experts'
-            # moves stay the same; later frames differ from the old data in a few pixels, floating-point traces)
+            # where an earlier placement left them; a forward pass recomputes them and moves nothing (on the quick
+            # tasks the experts' moves stayed the same and later frames differ from the old data in a few pixels)
             self._mujoco.mj_forward(self.env.model, self.env.data)
         self.info = {"success": False}
         return self.render()
