@@ -9,7 +9,10 @@ policy does in closed loop.
 Also printed: whether the policy's p(stop) on a trajectory's last imagined frame tells the plans that succeed from
 the others (a way to pick the imagined trajectories worth replaying, if it did).
 
-    python experiments/replay/probes/plan_success.py RUN_DIR [--refit KEY=VALUE ...]
+    python experiments/replay/probes/plan_success.py RUN_DIR [--stage N] [--refit KEY=VALUE ...]
+
+--stage: restore the run right after its N-th stage (1, the default: reach's own; 2: after button-press, the models
+that imagine the reach replay the third stage learns from).
 
 --refit: instead of the run's own predictor, one built from the run's predictor config with these settings changed
 (none: the same config), trained as stage 0 trains it (reach's training split, the run's predictor steps, batch
@@ -38,10 +41,11 @@ N = 30
 
 ap = argparse.ArgumentParser()
 ap.add_argument("run", type=Path)
+ap.add_argument("--stage", type=int, default=1)
 ap.add_argument("--refit", nargs="*", default=None, metavar="KEY=VALUE")
 args = ap.parse_args()
 torch.set_num_threads(1)
-cfg, parts = restore(args.run, 1)
+cfg, parts = restore(args.run, args.stage)
 policy, strategy = parts.trainer.policy, parts.strategy
 predictor, label = strategy.predictor, "the run's predictor"
 if args.refit is not None:
@@ -57,8 +61,6 @@ first = np.stack([env.reset(s) for s in seeds])
 eps = imagine(first, 0, policy, predictor, cap, torch.device("cpu"), strategy.imagine_end,
               min(strategy.shortest[0], cap), soft=strategy.soft_labels)
 
-
-
 ok = np.array([plan_succeeds(env, s, e[1]) for s, e in zip(seeds, eps, strict=True)])
 act = policy_actor(policy, torch.device("cpu"), cfg.eval.get("stop_threshold"))
 closed = [rollout(env, act, s, cap) for s in seeds]
@@ -70,9 +72,9 @@ for e, c in zip(eps, closed, strict=True):
     a, b = e[1], c.actions
     n = min(len(a), len(b))
     diff = np.flatnonzero(a[:n] != b[:n])
-    parted.append((int(diff[0]), NAMES[int(b[diff[0]])]) if len(diff) else None)
+    parted.append((int(diff[0]), NAMES[int(b[diff[0]])], NAMES[int(a[diff[0]])]) if len(diff) else None)
 hi = ps >= np.median(ps)
-print(f"{args.run} after stage 0, {TASK}, {label}; CPU: {describe()['cpu']}")
+print(f"{args.run} after stage {args.stage - 1}, {TASK}, {label}; CPU: {describe()['cpu']}")
 print(f"imagined plans executed in the simulator: {ok.sum()}/{N} succeed ({ok.mean():.2f}); the policy in closed loop "
       f"on the same resets: {sum(c.success for c in closed)}/{N}")
 print(f"imagined length {ln.mean():.1f} (succeeding plans {ln[ok].mean() if ok.any() else float('nan'):.1f}); "
@@ -83,6 +85,8 @@ if first_parts:
     names, counts = np.unique([p[1] for p in first_parts], return_counts=True)
     print(f"imagined moves part from the closed-loop ones at move {np.median(at):.0f} (median; quartiles "
           f"{np.percentile(at, 25):.0f}-{np.percentile(at, 75):.0f}), where the closed loop makes "
-          + ", ".join(f"{m} {c}" for m, c in zip(names, counts, strict=True)))
+          + ", ".join(f"{m} {c}" for m, c in zip(names, counts, strict=True)) + "; the imagined one "
+          + ", ".join(f"{m} {c}" for m, c in zip(*np.unique([p[2] for p in first_parts], return_counts=True),
+                                                  strict=True)))
 print(f"p(stop) on the last imagined frame: quartiles {np.percentile(ps, [25, 50, 75]).round(2).tolist()}; plans "
       f"succeeding above the median {ok[hi].mean():.2f}, below {ok[~hi].mean():.2f}")
