@@ -82,11 +82,11 @@ print(f"imagined length {ln.mean():.1f} (succeeding plans {ln[ok].mean() if ok.a
 first_parts = [p for p in parted if p is not None]
 if first_parts:
     at = np.array([p[0] for p in first_parts])
-    names, counts = np.unique([p[1] for p in first_parts], return_counts=True)
+    def tally(moves: list[str]) -> str:
+        return ", ".join(f"{m} {c}" for m, c in zip(*np.unique(moves, return_counts=True), strict=True))
+
     print(f"imagined moves part from the closed-loop ones at move {np.median(at):.0f} (median; quartiles "
           f"{np.percentile(at, 25):.0f}-{np.percentile(at, 75):.0f}), where the closed loop makes "
-          + ", ".join(f"{m} {c}" for m, c in zip(names, counts, strict=True)) + "; the imagined one "
-          + ", ".join(f"{m} {c}" for m, c in zip(*np.unique([p[2] for p in first_parts], return_counts=True),
-                                                  strict=True)))
+          f"{tally([p[1] for p in first_parts])}; the imagined one {tally([p[2] for p in first_parts])}")
 print(f"p(stop) on the last imagined frame: quartiles {np.percentile(ps, [25, 50, 75]).round(2).tolist()}; plans "
       f"succeeding above the median {ok[hi].mean():.2f}, below {ok[~hi].mean():.2f}")

@@ -13,17 +13,12 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from rollout import arm, open_loop, restore
+from rollout import arm, arm_mask, open_loop, restore
 
 from crilx.machine import describe
 
 HORIZONS = (1, 6, 12, 18, 24)
 torch.set_num_threads(1)
-
-
-def red(frames: np.ndarray) -> np.ndarray:
-    f = frames.astype(np.int16)
-    return (f[..., 0] > 120) & (f[..., 1] < 70) & (f[..., 2] < 70)
 
 
 for run in map(Path, sys.argv[1:]):
@@ -38,7 +33,7 @@ for run in map(Path, sys.argv[1:]):
         nr, npred = arm(real)[1], arm(pred)[1]
         for h in HORIZONS:
             if h < len(pred):
-                m = red(real[h : h + 1])[0] | red(real[:1])[0]
+                m = arm_mask(real[h : h + 1])[0] | arm_mask(real[:1])[0]
                 dr = np.abs(real[h].astype(np.int16) - real[0])[m].mean()
                 dp = np.abs(pred[h].astype(np.int16) - pred[0])[m].mean()
                 rows[h].append((nr[h], npred[h], dr, dp))

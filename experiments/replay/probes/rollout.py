@@ -27,10 +27,15 @@ def quick_split(task: str, n_train: int = 20, n_held: int = 5):
     return demos.select(np.arange(n_train)), [demos.episode(i) for i in range(n_train, n_train + n_held)]
 
 
+def arm_mask(frames: np.ndarray) -> np.ndarray:
+    """(T, 64, 64, 3) uint8 -> (T, 64, 64) bool: the pixels of the red arm."""
+    f = frames.astype(np.int16)
+    return (f[..., 0] > 120) & (f[..., 1] < 70) & (f[..., 2] < 70)
+
+
 def arm(frames: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(T, 64, 64, 3) uint8 -> red-arm centroid (T, 2) in pixels and arm-red pixel count (T,)."""
-    f = frames.astype(np.int16)
-    m = (f[..., 0] > 120) & (f[..., 1] < 70) & (f[..., 2] < 70)
+    m = arm_mask(frames)
     n = m.sum((1, 2))
     c = np.stack([(YS * m).sum((1, 2)), (XS * m).sum((1, 2))], 1) / np.maximum(n, 1)[:, None]
     return c, n
