@@ -53,6 +53,8 @@ BAD = [
     (["+method=cril", "predictor.motion_weight=-2"], "predictor.motion_weight=-2.0 is invalid; allowed: a number >= 0"),
     (["+method=cril", "predictor.net_move=true", "predictor.from_first=true"],
      "predictor.net_move=true is invalid with predictor.from_first=true"),
+    (["+method=cril", "predictor.anchor_mask_weight=1.0"],
+     "predictor.anchor_mask_weight=1.0 is invalid without the anchor; allowed: 0, or a weight > 0 with"),
     (["+method=cril", "predictor.weight_average=1.0"],
      "predictor.weight_average=1.0 is invalid; allowed: a decay in [0, 1) (0: off)"),
     (["+method=cril", "policy.name=resnet"], "unknown policy 'resnet'"),

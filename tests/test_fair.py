@@ -144,6 +144,9 @@ def test_a_setting_added_later_leaves_a_runs_identity_alone_at_its_neutral_value
                    "budget.soft_labels=true", "budget.predictor_skips=true", "predictor.weight_average=0.99",
                    "predictor.net_move=true"):
         assert config_digest(tiny_config(tmp_path, "cril", change)) != config_digest(cfg), change
+    anchored = tiny_config(tmp_path, "cril", "budget.predictor_anchor=true")
+    taught = tiny_config(tmp_path, "cril", "budget.predictor_anchor=true", "predictor.anchor_mask_weight=1.0")
+    assert config_digest(taught) != config_digest(anchored)
     joint = tiny_config(tmp_path, "joint")
     assert config_digest(tiny_config(tmp_path, "joint", "train.offline_mix=sequential")) != config_digest(joint)
 

@@ -8,7 +8,7 @@ import torch
 
 from crilx.frames import to_tensor
 from crilx.models import PREDICTORS
-from crilx.models.predictor import gradient_difference, motion_weighted_mse, net_moves
+from crilx.models.predictor import gradient_difference, motion_weighted_mse, net_moves, still_mask_loss
 from crilx.trajectories import Trajectories
 
 torch.set_num_threads(1)
@@ -232,6 +232,42 @@ def test_anchor_keeps_what_does_not_move_through_a_long_rollout():
             x = pred.step(x.clamp(-1, 1), torch.zeros(len(x), dtype=torch.long), tasks, first)
         errors[anchor] = float((x - first)[:, :, dot[0], dot[1]].abs().mean())
     assert errors[True] < 0.5 * errors[False], errors
+
+
+def test_still_mask_loss_targets_where_the_frame_is_the_first_one():
+    first = torch.zeros(1, 3, 4, 4)
+    target = first.clone()
+    target[0, 1, 0, 0] = 0.5  # one channel of one pixel moved
+    right = torch.full((1, 1, 4, 4), 20.0)
+    right[0, 0, 0, 0] = -20.0
+    assert float(still_mask_loss(right, target, first)) < 1e-6
+    assert float(still_mask_loss(-right, target, first)) > 10.0
+
+
+def test_a_taught_anchor_mask_leaves_what_moves_to_the_change():
+    """Trained alike, the anchored predictor whose mask is taught blends the first frame in where nothing has moved
+    and not where the square has; left to the squared error, the mask tells the two apart far less."""
+    train = _fixed_dot(24, 12, seed=2)
+    held = _fixed_dot(6, 12, seed=3)
+    src, dst, actions = held.transitions()
+    first = to_tensor(held.frames[np.repeat(held.episode_starts, held.lengths)[src]], CPU)
+    x, y = to_tensor(held.frames[src], CPU), to_tensor(held.frames[dst], CPU)
+    moved = ((y - first).abs() > 0.1).any(1)
+    masks = {}
+    for weight in (0.0, 1.0):
+        pred = _build(name="unet", anchor=True, anchor_mask_weight=weight, lr=2e-3, input_noise=0.1)
+        pred.fit(train, steps=150, batch_size=24)
+        pred.net.eval()
+        with torch.no_grad():
+            _, logits = pred.net.predict(x, torch.as_tensor(actions), torch.as_tensor(held.frame_task()[src]), first)
+        mask = torch.sigmoid(logits)[:, 0]
+        masks[weight] = (float(mask[moved].mean()), float(mask[~moved].mean()))
+    gap = {w: still - on_moved for w, (on_moved, still) in masks.items()}
+    assert gap[1.0] > 0.6 and gap[1.0] > gap[0.0] + 0.4, masks
+    with pytest.raises(ValueError, match="anchor_mask_weight teaches the anchor's mask"):
+        _build(anchor_mask_weight=1.0)
+    with pytest.raises(ValueError, match="anchor_mask_weight must be 0 or more"):
+        _build(anchor=True, anchor_mask_weight=-1.0)
 
 
 def test_motion_weighted_mse_weighs_the_pixels_that_move():

@@ -243,6 +243,7 @@ class EncDecSchema(FitSchema):
     input_noise: float = 0.0
     rollout_steps: int = 1
     anchor: bool = False
+    anchor_mask_weight: float = 0.0
     skips: bool = False
     motion_weight: float = 0.0
     gdl_weight: float = 0.0

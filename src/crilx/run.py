@@ -75,6 +75,7 @@ NEUTRAL_SETTINGS: dict[str, Any] = {
     "predictor.skips": False,
     "predictor.weight_average": 0.0,
     "predictor.net_move": False,
+    "predictor.anchor_mask_weight": 0.0,
     "budget.imagine_leg_cap": False,
     "replay.leg_cap": False,
 }

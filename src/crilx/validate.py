@@ -105,9 +105,12 @@ def check_settings(cfg: DictConfig) -> None:
             raise ConfigError(f"{key}_modes={modes} is invalid; allowed: 1, or K > 1 with {key}=true "
                               "(K bias images a task)")
     pred = cfg.get("predictor") or {}
-    for key in ("input_noise", "motion_weight", "gdl_weight"):
+    for key in ("input_noise", "motion_weight", "gdl_weight", "anchor_mask_weight"):
         if pred.get(key) is not None:
             _positive(cfg, f"predictor.{key}", allow_zero=True)
+    if pred.get("anchor_mask_weight") and not pred.get("anchor"):
+        raise ConfigError(f"predictor.anchor_mask_weight={pred.get('anchor_mask_weight')} is invalid without the "
+                          "anchor; allowed: 0, or a weight > 0 with budget.predictor_anchor=true")
     if pred.get("net_move") and pred.get("from_first"):
         raise ConfigError("predictor.net_move=true is invalid with predictor.from_first=true, which already reads the "
                           "net move; allowed: one of them")

@@ -78,6 +78,14 @@ mean of where it might be, a blur; the imagined arm's outline and the goal marke
 frames, and the policy that labels the replay reads its moves off that outline. The gradient term is lowest
 where the prediction's edges are as sharp as the target's and in the same place.
 
+A tenth, off by default (`anchor_mask_weight` w, with `anchor`): the anchor's mask is taught, w times a binary
+cross-entropy beside the squared error, to be one where the target frame is its episode's first frame (every
+channel within `MOVED`) and zero elsewhere. Left to the squared error alone the mask is free wherever a blend and
+the predicted change draw the same pixels, and on reach one seed's anchored predictor blended the first frame's low,
+small gripper over the rising one: its imagined arm shrank through the 18-move rise where the real one grows, and
+none of its imagined plans ended the rise (`experiments/replay/README.md`, section 23). Taught, the mask keeps the
+still scene (the goal marker with it) and leaves every pixel the arm has changed to the predicted change.
+
 Registered beside it, `unet`: the same encoder and decoder with skip connections (U-Net), each decoder level
 also reading the encoder's features at its resolution. Through the 64-d code alone the decoder must redraw the
 arm's outline from a summary of the whole frame, and at a move's shift of a third of a pixel the arm smears
@@ -133,6 +141,13 @@ def gradient_difference(pred: torch.Tensor, target: torch.Tensor) -> torch.Tenso
     dx = (pred[..., :, 1:] - pred[..., :, :-1]).abs() - (target[..., :, 1:] - target[..., :, :-1]).abs()
     dy = (pred[..., 1:, :] - pred[..., :-1, :]).abs() - (target[..., 1:, :] - target[..., :-1, :]).abs()
     return dx.pow(2).mean() + dy.pow(2).mean()
+
+
+def still_mask_loss(logits: torch.Tensor, target: torch.Tensor, first: torch.Tensor) -> torch.Tensor:
+    """Binary cross-entropy of an anchored predictor's mask logits (B, 1, H, W) against where the target frame is
+    its episode's first frame (every channel within MOVED): the pixels the first frame may be blended back into."""
+    still = ((target - first).abs() <= MOVED).all(1, keepdim=True).to(logits.dtype)
+    return nn.functional.binary_cross_entropy_with_logits(logits, still)
 
 
 @dataclass(frozen=True)
@@ -208,6 +223,14 @@ class EncoderDecoder(nn.Module):
         self, frames: torch.Tensor, actions: torch.Tensor, tasks: torch.Tensor, first: torch.Tensor | None = None,
         moved: torch.Tensor | None = None,
     ) -> torch.Tensor:
+        return self.predict(frames, actions, tasks, first, moved)[0]
+
+    def predict(
+        self, frames: torch.Tensor, actions: torch.Tensor, tasks: torch.Tensor, first: torch.Tensor | None = None,
+        moved: torch.Tensor | None = None,
+    ) -> tuple[torch.Tensor, torch.Tensor | None]:
+        """The next frames and, with `anchor`, the logits (B, 1, 64, 64) of the mask that blended the first frame
+        in (None otherwise): an `anchor_mask_weight` fit supervises them."""
         cond = torch.cat([one_hot(tasks, self.num_tasks), one_hot(actions, self.num_actions)], 1)
         seen = frames
         if self.from_first:
@@ -231,8 +254,8 @@ class EncoderDecoder(nn.Module):
             out = self.decoder(torch.cat([self.encoder(seen), self.embed(cond)], 1))
         if self.anchor:
             mask = torch.sigmoid(out[:, 3:])
-            return ((1 - mask) * (frames + out[:, :3]) + mask * first).clamp(-1.0, 1.0)
-        return (frames + out).clamp(-1.0, 1.0) if self.residual else out
+            return ((1 - mask) * (frames + out[:, :3]) + mask * first).clamp(-1.0, 1.0), out[:, 3:]
+        return ((frames + out).clamp(-1.0, 1.0) if self.residual else out), None
 
 
 @PREDICTORS.register("encdec")
@@ -250,6 +273,7 @@ class EncDecPredictor(Checkpointed):
         input_noise: float = 0.0,  # std of Gaussian noise on training inputs (module docstring)
         rollout_steps: int = 1,  # predictions chained per training sequence (module docstring)
         anchor: bool = False,  # the first frame blended back in where nothing moves (module docstring)
+        anchor_mask_weight: float = 0.0,  # the anchor's mask taught where the target is the first frame (docstring)
         skips: bool | None = None,  # U-Net skip connections (module docstring); None: the class's
         motion_weight: float = 0.0,  # extra weight on the pixels that move (module docstring)
         gdl_weight: float = 0.0,  # weight of the gradient difference loss beside the squared error (module docstring)
@@ -272,6 +296,12 @@ class EncDecPredictor(Checkpointed):
         if not float(gdl_weight) >= 0:
             raise ValueError(f"predictor gdl_weight must be 0 or more, got {gdl_weight}")
         self.gdl_weight = float(gdl_weight)
+        if not float(anchor_mask_weight) >= 0:
+            raise ValueError(f"predictor anchor_mask_weight must be 0 or more, got {anchor_mask_weight}")
+        if float(anchor_mask_weight) and not anchor:
+            raise ValueError("predictor anchor_mask_weight teaches the anchor's mask: allowed: anchor_mask_weight=0 "
+                             "without anchor=true")
+        self.anchor_mask_weight = float(anchor_mask_weight)
         if not 0.0 <= float(weight_average) < 1.0:
             raise ValueError(f"predictor weight_average must lie in [0, 1), got {weight_average}")
         self.weight_average = float(weight_average)
@@ -359,19 +389,25 @@ class EncDecPredictor(Checkpointed):
             seen = x + self.input_noise * torch.randn(x.shape, generator=self.rng, device=self.device)
         targets = [uint8_to_float(data.frames[data.dst[idx + i]]) for i in range(k)]
         first = uint8_to_float(data.frames[data.first[idx]]) if self.net.anchor or self.net.from_first else None
-        mse = gdl = x.new_zeros(())
+        mse = gdl = still = x.new_zeros(())
         for i, (before, y) in enumerate(zip([x, *targets], targets, strict=False)):
-            seen = self.net(seen, data.actions[idx + i], data.tasks[idx + i], first, data.moved[idx + i])
+            seen, mask = self.net.predict(seen, data.actions[idx + i], data.tasks[idx + i], first, data.moved[idx + i])
             mse = mse + motion_weighted_mse(seen, y, before, self.motion_weight) / k
             if self.gdl_weight:
                 gdl = gdl + gradient_difference(seen, y) / k
-        loss = mse + self.gdl_weight * gdl if self.gdl_weight else mse
+            if self.anchor_mask_weight:
+                still = still + still_mask_loss(mask, y, first) / k
+        loss = mse + self.gdl_weight * gdl + self.anchor_mask_weight * still
         if not self.loop.update(loss, self.opt):
             return None
         if self._average is not None:
             self._average.update()
         out = {"mse": mse.detach(), "copy_mse": (x - targets[0]).pow(2).mean()}
-        return {**out, "gdl": gdl.detach()} if self.gdl_weight else out
+        if self.gdl_weight:
+            out["gdl"] = gdl.detach()
+        if self.anchor_mask_weight:
+            out["mask_bce"] = still.detach()
+        return out
 
     # -- use ---------------------------------------------------------------------
     def step(self, frames: torch.Tensor, actions: torch.Tensor, task_ids: torch.Tensor,

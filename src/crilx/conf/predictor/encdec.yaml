@@ -14,6 +14,8 @@ lr: 2.0e-4
 input_noise: 0.0        # std of Gaussian noise on training inputs ([-1, 1] scale); see crilx.models.predictor
 rollout_steps: ${budget.predictor_rollout_steps}   # predictions chained per training sequence; see crilx.models.predictor
 anchor: ${budget.predictor_anchor}   # the first frame blended back in where nothing moves; see crilx.models.predictor
+anchor_mask_weight: 0.0 # weight of the anchor's mask loss: taught to blend only where the target is the first frame;
+                        # see crilx.models.predictor
 skips: ${budget.predictor_skips}   # U-Net skip connections (the unet option); see crilx.models.predictor
 motion_weight: 0.0      # extra weight on the squared error of pixels that move (the arm); see crilx.models.predictor
 gdl_weight: 0.0         # weight of the image-gradient difference loss beside the squared error (sharper edges); see
