@@ -80,7 +80,7 @@ where the prediction's edges are as sharp as the target's and in the same place.
 
 A tenth, off by default (`anchor_mask_weight` w, with `anchor`): the anchor's mask is taught, w times a binary
 cross-entropy beside the squared error, to be one where the target frame is its episode's first frame (every
-channel within `MOVED`) and zero elsewhere. Left to the squared error alone the mask is free wherever a blend and
+channel the same stored value) and zero elsewhere. Left to the squared error alone the mask is free wherever a blend and
 the predicted change draw the same pixels, and on reach one seed's anchored predictor blended the first frame's low,
 small gripper over the rising one: its imagined arm shrank through the 18-move rise where the real one grows, and
 none of its imagined plans ended the rise (`experiments/replay/README.md`, section 23). Taught, the mask keeps the
@@ -121,6 +121,7 @@ from crilx.trajectories import Trajectories
 
 MOVE_SCALE = 16.0  # net moves enter the embedding divided by this: a quick episode's legs are 10-25 moves
 MOVED = 0.1  # on [-1, 1] pixels, about 13 of 255: above the renderer's noise, below any edge of the arm
+UNCHANGED = 1.0 / 255  # on [-1, 1] pixels, half a grey level: the same stored value (the anchor mask's target)
 
 
 def motion_weighted_mse(pred: torch.Tensor, target: torch.Tensor, previous: torch.Tensor, weight: float) -> torch.Tensor:
@@ -145,8 +146,10 @@ def gradient_difference(pred: torch.Tensor, target: torch.Tensor) -> torch.Tenso
 
 def still_mask_loss(logits: torch.Tensor, target: torch.Tensor, first: torch.Tensor) -> torch.Tensor:
     """Binary cross-entropy of an anchored predictor's mask logits (B, 1, H, W) against where the target frame is
-    its episode's first frame (every channel within MOVED): the pixels the first frame may be blended back into."""
-    still = ((target - first).abs() <= MOVED).all(1, keepdim=True).to(logits.dtype)
+    its episode's first frame (every channel the same stored value): the pixels the first frame may be blended back
+    into. Not within `MOVED`: as reach's gripper rises about 200 of its pixels change by 1 to 12 grey levels, its
+    shading (the rise's only sign in the top view), and a mask taught to copy those drew no rise at all."""
+    still = ((target - first).abs() <= UNCHANGED).all(1, keepdim=True).to(logits.dtype)
     return nn.functional.binary_cross_entropy_with_logits(logits, still)
 
 
