@@ -23,16 +23,13 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from omegaconf import OmegaConf
-from rollout import plan_succeeds, restore
+from rollout import plan_succeeds, refit, restore
 
 from crilx.eval.success import eval_seeds, policy_actor
 from crilx.frames import to_tensor
 from crilx.machine import describe
-from crilx.models.registry import PREDICTOR
 from crilx.replay.cril import imagine
-from crilx.replay.generative import build_part
-from crilx.sim.actions import NAMES, NUM_ACTIONS, STOP
+from crilx.sim.actions import NAMES, STOP
 from crilx.sim.env import DiscreteEnv, EnvSettings
 from crilx.sim.rollout import rollout
 
@@ -49,11 +46,7 @@ cfg, parts = restore(args.run, args.stage)
 policy, strategy = parts.trainer.policy, parts.strategy
 predictor, label = strategy.predictor, "the run's predictor"
 if args.refit is not None:
-    parts.stream.begin_stage(0, [0])
-    pcfg = OmegaConf.merge(cfg, OmegaConf.from_dotlist([f"predictor.{kv}" for kv in args.refit]))
-    predictor, budget = build_part(pcfg, PREDICTOR, len(parts.tasks), "cpu", cfg.seed + 7, num_actions=NUM_ACTIONS)
-    predictor.fit(parts.stream.training(0), budget.steps, budget.batch_size)
-    label = f"refit ({', '.join(args.refit) or 'the same config'})"
+    predictor, label = refit(cfg, parts, args.refit)
 cap = max(2, int(round(strategy.caps[0] * strategy.length_margin)))
 seeds = eval_seeds(parts.evaluator.eval_seed, TASK, N)
 env = DiscreteEnv(TASK, EnvSettings(**cfg.data.env))

@@ -13,8 +13,10 @@ from omegaconf import OmegaConf
 from crilx.config import compose_config
 from crilx.data.store import DemoStore
 from crilx.frames import float_to_uint8, to_tensor
+from crilx.models.registry import PREDICTOR
+from crilx.replay.generative import build_part
 from crilx.run import build_parts, expert_versions
-from crilx.sim.actions import MOVES, STOP
+from crilx.sim.actions import MOVES, NUM_ACTIONS, STOP
 from crilx.sources import spec_for_task
 
 YS, XS = np.mgrid[:64, :64]
@@ -72,6 +74,17 @@ def restore(run: Path, stage: int, data_env: dict | None = None):
             shutil.copy(p, Path(tmp) / "checkpoints" / p.name)
         saved = torch.load(Path(tmp) / "checkpoints" / f"stage{stage}.pt", weights_only=False, map_location="cpu")
         return cfg, build_parts(cfg, Path(tmp), saved["config_digest"], expert_versions(cfg))
+
+
+def refit(cfg, parts, settings: list[str]):
+    """A predictor built from the run's predictor config with `settings` (KEY=VALUE) changed and trained as stage 0
+    trains it (reach's training split, the run's predictor steps, batch and seed), so that predictor settings
+    compare under the same policy: (predictor, label)."""
+    parts.stream.begin_stage(0, [0])
+    pcfg = OmegaConf.merge(cfg, OmegaConf.from_dotlist([f"predictor.{kv}" for kv in settings]))
+    predictor, budget = build_part(pcfg, PREDICTOR, len(parts.tasks), "cpu", cfg.seed + 7, num_actions=NUM_ACTIONS)
+    predictor.fit(parts.stream.training(0), budget.steps, budget.batch_size)
+    return predictor, f"refit ({', '.join(settings) or 'the same config'})"
 
 
 def plan_succeeds(env, seed: int, actions: np.ndarray) -> bool:
