@@ -84,7 +84,10 @@ channel the same stored value) and zero elsewhere. Left to the squared error alo
 the predicted change draw the same pixels, and on reach one seed's anchored predictor blended the first frame's low,
 small gripper over the rising one: its imagined arm shrank through the 18-move rise where the real one grows, and
 none of its imagined plans ended the rise (`experiments/replay/README.md`, section 23). Taught, the mask keeps the
-still scene (the goal marker with it) and leaves every pixel the arm has changed to the predicted change.
+still scene (the goal marker with it) and leaves every pixel the arm has changed to the predicted change. Measured
+(section 24): the predicted change then draws reach's rising gripper changed at once, more than the
+rise has changed it, so the imagined plans end the rise early; no weight gave more plans that succeed than the
+preset's predictor.
 
 Registered beside it, `unet`: the same encoder and decoder with skip connections (U-Net), each decoder level
 also reading the encoder's features at its resolution. Through the 64-d code alone the decoder must redraw the
