@@ -158,22 +158,25 @@ def test_soft_targets_travel_with_their_frames_and_real_frames_get_one_hot():
 
 
 def test_the_trainer_learns_a_soft_label_not_its_argmax():
-    """Against a 0.7 / 0.3 target a policy must settle near 0.7, where hard labels would drive it towards 1."""
+    """Against a 0.7 / 0.3 target a policy must settle near 0.7, where hard labels would drive it towards 1. One frame
+    sixteen times, so the optimum is that one distribution; at lr 1e-3 six seeds end at 0.70 to the second digit,
+    where at 1e-2 Adam's steps over 12,288 weights swing the logits past it (0.43 to 0.88 over the same seeds, and
+    the test then passed or failed with the CPU's arithmetic)."""
     from crilx.train.augment import AugmentConfig
     from crilx.train.policy_trainer import PolicyTrainer
     from crilx.trajectories import Trajectories
 
     torch.manual_seed(0)
     policy = torch.nn.Sequential(torch.nn.Flatten(), torch.nn.Linear(3 * 64 * 64, 7))
-    frames = np.random.default_rng(0).integers(0, 255, (16, 64, 64, 3), dtype=np.uint8)
+    frames = np.repeat(np.random.default_rng(0).integers(0, 255, (1, 64, 64, 3), dtype=np.uint8), 16, 0)
     q = np.zeros((16, 7), np.float32)
     q[:, 1], q[:, 2] = 0.7, 0.3
     data = Trajectories.from_episodes([(frames, np.ones(16, np.int64), q)], 0, replayed=True)
     off = AugmentConfig(erasing_p=0.0, jitter=0.0, noise_std=0.0, blur_p=0.0)
-    PolicyTrainer(policy, 1e-2, off, torch.device("cpu"), seed=0).fit(data, 300, 16)
+    PolicyTrainer(policy, 1e-3, off, torch.device("cpu"), seed=0).fit(data, 300, 16)
     with torch.no_grad():
         p = policy(torch.from_numpy(frames).permute(0, 3, 1, 2).float() / 127.5 - 1).softmax(1).mean(0)
-    assert abs(float(p[1]) - 0.7) < 0.08 and abs(float(p[2]) - 0.3) < 0.08
+    assert abs(float(p[1]) - 0.7) < 0.05 and abs(float(p[2]) - 0.3) < 0.05
 
 
 def test_cril_runs_with_soft_labels(tmp_path):
