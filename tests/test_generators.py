@@ -94,11 +94,13 @@ def _two_colours(n: int = 32) -> tuple[np.ndarray, np.ndarray]:
 
 
 def test_vae_learns_task_conditional_colours():
+    """120 steps, gaps above 60: at 60 steps one model seed in six drew a red gap of 71 against 124-134; at 120 the six
+    draw 87-159 (a generator blind to the task draws the same colour for both, a gap near 0)."""
     frames, tasks = _two_colours()
     gen = _build("vae")
-    gen.fit(frames, tasks, steps=60, batch_size=16)
+    gen.fit(frames, tasks, steps=120, batch_size=16)
     red, blue = gen.sample(16, 0).reshape(-1, 3).mean(0), gen.sample(16, 1).reshape(-1, 3).mean(0)
-    assert red[0] - blue[0] > 80 and blue[2] - red[2] > 80, (red, blue)
+    assert red[0] - blue[0] > 60 and blue[2] - red[2] > 60, (red, blue)
 
 
 def test_wgangp_learns_task_conditional_colours():
