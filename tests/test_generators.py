@@ -95,7 +95,7 @@ def _two_colours(n: int = 32) -> tuple[np.ndarray, np.ndarray]:
 
 def test_vae_learns_task_conditional_colours():
     """120 steps, gaps above 60: at 60 steps one model seed in six drew a red gap of 71 against 124-134; at 120 the six
-    draw 87-159 (a generator blind to the task draws the same colour for both, a gap near 0)."""
+    draw 87-159 (AMD EPYC with AVX-512; a generator blind to the task draws the same colour for both, a gap near 0)."""
     frames, tasks = _two_colours()
     gen = _build("vae")
     gen.fit(frames, tasks, steps=120, batch_size=16)

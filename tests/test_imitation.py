@@ -101,11 +101,12 @@ def test_bad_budget_or_stop_rule_is_refused(tmp_path, extra, message):
         validate(cfg)
 
 
-@pytest.mark.parametrize("name", ["cnn", "coordconv", "keypoints"])
-def test_every_policy_encoder_learns_where_a_dot_is(name):
+@pytest.mark.parametrize("name, updates", [("cnn", 150), ("coordconv", 300), ("keypoints", 150)])
+def test_every_policy_encoder_learns_where_a_dot_is(name, updates):
     """The tasks' decisions hinge on positions: each encoder must tell a dot left of centre from one right of it.
     coordconv gets 300 updates: at 150 it sat at chance (loss ln 2) on three of eight seeds, which of them depending
-    on the arithmetic, and at 300 all eight tell the sides apart; cnn and keypoints are at 1.00 on five seeds at 150."""
+    on the arithmetic, and at 300 all eight tell the sides apart; cnn and keypoints are at 1.00 on five seeds at 150
+    (AMD EPYC with AVX-512)."""
     torch.manual_seed(0)
     policy = POLICIES.build(name)
     opt = torch.optim.Adam(policy.parameters(), lr=2e-3)
@@ -116,7 +117,7 @@ def test_every_policy_encoder_learns_where_a_dot_is(name):
         for i, c in enumerate(col.tolist()):
             x[i, 0, 30:33, c:c + 3] = 1.0
         return x, (col >= 32).long() + 1  # class 1 left of centre, class 2 right of it
-    for _ in range(300 if name == "coordconv" else 150):
+    for _ in range(updates):
         x, y = batch()
         loss = torch.nn.functional.cross_entropy(policy(x), y)
         opt.zero_grad()

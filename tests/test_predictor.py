@@ -72,8 +72,8 @@ def test_fit_step_and_open_loop_shapes(name):
 def test_untrained_predictor_copies_its_input(name):
     """The residual form starts as the identity: its open-loop error is the copy baseline's. The first move of these
     episodes leaves the frame as it was (copy error exactly 0), so the bound there is absolute: encdec's small start
-    draws 2e-13 to 6e-13 of float32 rounding, which a relative bound around 0 would judge by the CPU's arithmetic;
-    a start that is not the identity changes pixels by 1e-3 or more, orders of magnitude above it."""
+    draws 2e-13 to 6e-13 of float32 rounding (AMD EPYC), which a relative bound around 0 would judge by the CPU's
+    arithmetic; a start that is not the identity changes pixels by 1e-3 or more, orders of magnitude above it."""
     err = _build(name=name).open_loop_error(_moving_square(3, 6, seed=1), horizons=(1, 3))
     assert err["mse@1"] == pytest.approx(err["copy_mse@1"], rel=0.05, abs=1e-8)
     assert err["mse@3"] == pytest.approx(err["copy_mse@3"], rel=0.05)
@@ -82,7 +82,7 @@ def test_untrained_predictor_copies_its_input(name):
 @pytest.mark.parametrize("name", NAMES)
 def test_learns_the_moving_square(name):
     """300 steps: at 120 encdec's ratio spread 0.51-0.85 over six model seeds (two above the bound), at 300 it is
-    0.500-0.503; the same predictor blind to the actions stays at 1.05-1.18."""
+    0.500-0.503; the same predictor blind to the actions stays at 1.05-1.18 (AMD EPYC with AVX-512)."""
     train, held_out = _moving_square(24, 12, seed=2), _moving_square(6, 12, seed=3)
     pred = _build(name=name, lr=2e-3)
     pred.fit(train, steps=300, batch_size=16)
@@ -316,8 +316,8 @@ def _moving_dot(episodes: int, length: int, seed: int) -> Trajectories:
 def test_motion_weight_learns_the_motion_that_a_plain_mse_copies_away():
     """Same data, seed and updates: the plain MSE ends near copying on the dot's pixels, the weighted one draws
     the move (one-step error on the moving pixels of held-out transitions). Over six model seeds the plain error is
-    0.96-1.00 of copying and the weighted one 0.79-0.86 of the plain, so the bounds sit beyond both spreads; a weight
-    that does nothing leaves the ratio at 1."""
+    0.96-1.00 of copying and the weighted one 0.79-0.86 of the plain (AMD EPYC with AVX-512), so the bounds sit beyond
+    both spreads; a weight that does nothing leaves the ratio at 1."""
     train, held = _moving_dot(24, 12, seed=2), _moving_dot(6, 12, seed=3)
     src, dst, actions = held.transitions()
     x, y = to_tensor(held.frames[src], CPU), to_tensor(held.frames[dst], CPU)
@@ -408,7 +408,7 @@ def test_from_first_predictor_draws_from_the_first_frame_and_the_net_move():
         err = p.open_loop_error(held, horizons=(3, 12))
         errors[from_first] = (err["mse@3"], err["mse@12"], err["copy_mse@12"])
     fed, drawn = errors[False], errors[True]
-    # over six model seeds: fed 12/3 2.25-2.86, drawn 12/3 1.04-1.49, drawn/copy 0.50-0.55, drawn/fed 0.59-0.81
+    # over six model seeds (AMD EPYC with AVX-512): fed 12/3 2.25-2.86, drawn 12/3 1.04-1.49, drawn/copy 0.50-0.55, drawn/fed 0.59-0.81
     # (at 300 steps the fed-back one learns the slide too and the last ratio passes 1, so not more steps)
     assert fed[1] > 1.8 * fed[0] and drawn[1] < 1.8 * drawn[0], errors  # the fed-back error compounds, the drawn one not
     assert drawn[1] < 0.7 * drawn[2] and drawn[1] < 0.95 * fed[1], errors  # it learned where the dot goes

@@ -161,7 +161,7 @@ def test_the_trainer_learns_a_soft_label_not_its_argmax():
     """Against a 0.7 / 0.3 target a policy must settle near 0.7, where hard labels would drive it towards 1. One frame
     sixteen times, so the optimum is that one distribution; at lr 1e-3 six seeds end at 0.70 to the second digit,
     where at 1e-2 Adam's steps over 12,288 weights swing the logits past it (0.43 to 0.88 over the same seeds, and
-    the test then passed or failed with the CPU's arithmetic)."""
+    the test then passed or failed with the CPU's arithmetic; AMD EPYC with AVX-512)."""
     from crilx.train.augment import AugmentConfig
     from crilx.train.policy_trainer import PolicyTrainer
     from crilx.trajectories import Trajectories
