@@ -31,7 +31,7 @@ GROUPS = ("policy", "replay", "generator", "predictor", "task_sequence", "logger
 FITS = {
     "cril": ({"wgangp", "vae"}, {"encdec", "unet"}),
     "dgr": ({"wgangp", "vae"}, {None}),
-    "tdgr": ({"mocogan"}, {None}),
+    "tdgr": ({"mocogan", "mocogan_whole"}, {None}),
     "finetune": ({None}, {None}),
     "rehearsal": ({None}, {None}),
     "joint": ({None}, {None}),
@@ -154,7 +154,7 @@ def test_each_generator_name_fills_exactly_one_role():
     import crilx.models  # noqa: F401  (fills the registries)
 
     frame, trajectory = set(FRAME_GENERATOR.registry.names()), set(TRAJECTORY_GENERATOR.registry.names())
-    assert frame == {"wgangp", "vae"} and trajectory == {"mocogan"}
+    assert frame == {"wgangp", "vae"} and trajectory == {"mocogan", "mocogan_whole"}
     assert not frame & trajectory
     assert set(registries()["generator"].names()) == set(group_options("generator")) == frame | trajectory
     for role in ROLES:

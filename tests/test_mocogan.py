@@ -216,3 +216,63 @@ def test_task_bias_modes_start_clips_from_several_scenes_of_a_task(trajs: Trajec
         assert all(np.abs(c.astype(float) - c[:1]).mean() < 1.0 for c in clips)  # one bias image a clip, every step
     assert spread[2] > 2 * spread[1], spread  # two group means apart, against one mean frame for every clip
 
+
+
+def test_episode_bank_gathers_whole_episodes_at_evenly_spaced_frames() -> None:
+    lengths = [5, 20, 14]
+    episodes = []
+    for length in lengths:
+        frames = np.zeros((length, 64, 64, 3), np.uint8)
+        frames[..., 0] = np.arange(length)[:, None, None]  # time step
+        episodes.append((frames, np.ones(length, np.int64)))
+    bank = EpisodeBank(Trajectories.from_episodes(episodes, [0, 1, 0]), torch.device("cpu"))
+    ep = torch.arange(3)
+    clips = bank.clips(ep, 13, torch.Generator().manual_seed(0), span="whole")
+    steps = ((clips[:, 0, :, 0, 0] + 1) * 127.5).round().long()  # (B, T)
+    for e, length in enumerate(lengths):
+        want = np.round(np.arange(13) * (length - 1) / 12).astype(np.int64)
+        assert steps[e].tolist() == want.tolist()  # first frame to last, evenly spaced, whatever the length
+        assert steps[e, 0] == 0 and steps[e, -1] == length - 1
+
+
+def test_whole_span_options_are_validated() -> None:
+    with pytest.raises(ValueError, match="clip_span"):
+        build(clip_span="strided")
+    with pytest.raises(ValueError, match="task_bias_phases"):
+        build(task_bias=True, task_bias_phases=True)  # phases of contiguous clips mean nothing
+    with pytest.raises(ValueError, match="task_bias_phases"):
+        build(clip_span="whole", task_bias_phases=True)  # a bias video needs the task bias
+    whole = TRAJECTORY_GENERATORS.build("mocogan_whole", num_tasks=2, seed=0, **TINY, task_bias=True)
+    assert (whole.cfg.clip_span, whole.cfg.task_bias_phases) == ("whole", True)
+    assert TRAJECTORY_GENERATORS.build("mocogan_whole", num_tasks=2, seed=0, **TINY).cfg.task_bias_phases is False
+
+
+def _column(frames: np.ndarray) -> np.ndarray:
+    """(L, 64, 64, 3) -> (L,) each frame's red centroid column, over what is brighter than its dimmest column."""
+    red = frames[..., 0].astype(float).sum(1)  # (L, 64)
+    red -= red.min(1, keepdims=True)
+    return (red * np.arange(64)).sum(1) / red.sum(1)
+
+
+@pytest.mark.parametrize("name, moves", [("mocogan", False), ("mocogan_whole", True)])
+def test_a_bias_video_draws_the_tasks_motion_from_the_first_step(trajs: Trajectories, name: str, moves: bool) -> None:
+    """The squares slide 19 to 29 columns over an episode: with a bias video the untrained generator's trajectories
+    slide with them at any requested length; with one bias image a clip (MoCoGAN's clips) they stand still."""
+    model = TRAJECTORY_GENERATORS.build(name, num_tasks=2, seed=0, **TINY, task_bias=True)
+    model.fit(trajs, steps=1, batch_size=2)  # the weights know nothing yet: the bias decides the frames
+    for length in (8, 40):
+        for clip in model.sample_trajectories(4, 0, [length] * 4):
+            column = _column(clip)
+            if moves:
+                assert 14 <= column[-1] - column[0] <= 34 and (np.diff(column) >= -1).all(), column
+            else:
+                assert abs(column[-1] - column[0]) <= 2, column
+
+
+def test_spread_interpolates_latents_between_the_steps_of_a_clip() -> None:
+    from crilx.models.mocogan import _spread
+
+    z = torch.arange(4.0)[None, :, None].repeat(2, 1, 3) + torch.tensor([0.0, 10.0])[:, None, None]  # (2, 4, 3)
+    flat, phase = _spread(z, np.array([7, 1]))
+    assert flat.shape == (8, 3) and phase.tolist() == [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 0.0]
+    assert flat[:7, 0].tolist() == [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0] and flat[7, 0] == 10.0

@@ -231,6 +231,8 @@ class MoCoGANSchema(FitSchema):
     ema_decay: float = MISSING
     task_bias: bool = False
     task_bias_modes: int = 1
+    clip_span: str = "contiguous"
+    task_bias_phases: bool = False
 
 
 @dataclass
@@ -282,7 +284,8 @@ GROUP_SCHEMAS: dict[str, dict[str, type]] = {
     "policy": {"cnn": CNNPolicySchema, "coordconv": CNNPolicySchema, "keypoints": KeypointPolicySchema},
     "replay": {"finetune": ReplaySchema, "rehearsal": ReplaySchema, "joint": ReplaySchema, "tdgr": TDGRReplaySchema,
                "dgr": DGRReplaySchema, "cril": CRILReplaySchema},
-    "generator": {"wgangp": WGANGPSchema, "vae": VAESchema, "mocogan": MoCoGANSchema},
+    "generator": {"wgangp": WGANGPSchema, "vae": VAESchema, "mocogan": MoCoGANSchema,
+                  "mocogan_whole": MoCoGANSchema},
     "predictor": {"encdec": EncDecSchema, "unet": EncDecSchema},
     "task_sequence": {"metaworld10": TaskSequenceSchema, "synthetic": TaskSequenceSchema,
                       "imported": TaskSequenceSchema},

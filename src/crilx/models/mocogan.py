@@ -19,6 +19,14 @@ Choices, and why:
   repeating its last frame (the scene at rest after the stop action). The image critic sees one
   frame drawn uniformly from anywhere in the same demonstration, so whole trajectories, not only
   their first 16 steps, shape every frame. Lengths to generate are the caller's to choose.
+- `clip_span="whole"` (not MoCoGAN's): the video critic sees each demonstration whole, `clip_len` frames
+  evenly spaced from its first to its last, so one GRU step is 1/(clip_len - 1) of a demonstration
+  whatever its length; a trajectory of L frames is rendered at L evenly spaced points of the clip, the
+  latents interpolated between the two nearest steps. Why: 16 contiguous frames of a 40- to 80-move
+  demonstration show a few pixels of motion, and a GRU trained on them for 40 generator updates
+  draws the arm standing still for 57 steps (`experiments/replay/README.md`, section 25).
+  `task_bias_phases` gives such a generator a bias video (`mocogan_nets.TaskBiasVideo`): the
+  task's mean frame at each of the clip's phases, the motion from the first step.
 - Budget, the framework's one rule for generators: one `fit` step is one critic update (both
   critics), the generator is updated after every `n_critic`-th step, counted across calls, and
   `batch_size` counts the real frames a step scores: max(1, batch_size // clip_len) clips, whose
@@ -43,7 +51,7 @@ from torch import nn
 
 from crilx.frames import float_to_uint8, frames_to_device, uint8_to_float
 from crilx.models.dcgan import num_bytes, seed_task_bias
-from crilx.models.mocogan_nets import MIN_CLIP_LEN, ImageCritic, VideoCritic, VideoGenerator
+from crilx.models.mocogan_nets import MIN_CLIP_LEN, ImageCritic, TaskBiasVideo, VideoCritic, VideoGenerator
 from crilx.models.registry import TRAJECTORY_GENERATORS
 from crilx.train.fit_loop import FitLoop
 from crilx.train.guard import DivergenceGuard
@@ -76,6 +84,10 @@ class MoCoGANConfig:
     """a per-task output-bias image set from the task's mean real frame (`crilx.models.dcgan.TaskBias`)"""
     task_bias_modes: int = 1
     """with task_bias: K bias images a task, the means of K groups of its real frames; a clip's content code picks one"""
+    clip_span: str = "contiguous"
+    """a key of CLIP_SPANS: what a real clip is, `clip_len` consecutive frames (MoCoGAN's) or the whole demonstration"""
+    task_bias_phases: bool = False
+    """with task_bias and clip_span whole: the bias is a video of clip_len phase images (`TaskBiasVideo`)"""
     log_every: int = 100
     """steps between calls of `fit`'s `log`"""
     render_chunk: int = 512
@@ -91,6 +103,16 @@ class MoCoGANConfig:
             raise ValueError(f"clip_len must be at least {MIN_CLIP_LEN}, got {self.clip_len}")
         if self.n_critic < 1 or self.log_every < 1 or self.render_chunk < 1:
             raise ValueError("n_critic, log_every and render_chunk must be positive")
+        if self.clip_span not in CLIP_SPANS:
+            raise ValueError(f"clip_span={self.clip_span!r} is unknown; allowed: {', '.join(CLIP_SPANS)}")
+        if self.task_bias_phases and not (self.task_bias and self.clip_span == "whole"):
+            raise ValueError("task_bias_phases=true needs task_bias=true and clip_span='whole' (phases of whole "
+                             "demonstrations)")
+
+
+# what a real clip is: `clip_len` consecutive frames from a random start (MoCoGAN's), or the whole demonstration at
+# `clip_len` evenly spaced frames (`EpisodeBank.clip_index`)
+CLIP_SPANS = ("contiguous", "whole")
 
 
 class EpisodeBank:
@@ -115,16 +137,24 @@ class EpisodeBank:
         """(n,) episode indices, uniform over episodes (the caller balances tasks by episode counts)."""
         return torch.randint(self.num_episodes, (n,), device=self.device, generator=rng)
 
-    def clips(self, ep: torch.Tensor, length: int, rng: torch.Generator) -> torch.Tensor:
-        """ep (B,) -> (B, 3, length, 64, 64) float in [-1, 1]: contiguous clips from a random start,
-        past-the-end frames repeating the episode's last frame."""
-        lengths = self.lengths[ep]
-        span = (lengths - length + 1).clamp(min=1)
-        start = (torch.rand(ep.shape[0], device=self.device, generator=rng) * span).long()
-        offset = torch.minimum(start[:, None] + torch.arange(length, device=self.device), lengths[:, None] - 1)
-        index = (self.starts[ep][:, None] + offset).reshape(-1)
-        frames = uint8_to_float(self.frames[index])  # (B*length, 3, 64, 64)
+    def clips(self, ep: torch.Tensor, length: int, rng: torch.Generator, span: str = "contiguous") -> torch.Tensor:
+        """ep (B,) -> (B, 3, length, 64, 64) float in [-1, 1]: with span "contiguous", clips from a random start,
+        past-the-end frames repeating the episode's last frame; with "whole", each episode at `length` evenly spaced
+        frames from its first to its last."""
+        frames = uint8_to_float(self.frames[self.clip_index(ep, length, rng, span)])  # (B*length, 3, 64, 64)
         return frames.view(ep.shape[0], length, 3, 64, 64).transpose(1, 2)
+
+    def clip_index(self, ep: torch.Tensor, length: int, rng: torch.Generator | None, span: str) -> torch.Tensor:
+        """(B * length,) indices into `frames` of the clips `clips` reads (rng unused for "whole")."""
+        lengths = self.lengths[ep]
+        steps = torch.arange(length, device=self.device)
+        if span == "whole":
+            offset = torch.round(steps[None, :] * (lengths[:, None] - 1) / max(1, length - 1)).long()
+        else:
+            span_len = (lengths - length + 1).clamp(min=1)
+            start = (torch.rand(ep.shape[0], device=self.device, generator=rng) * span_len).long()
+            offset = torch.minimum(start[:, None] + steps, lengths[:, None] - 1)
+        return (self.starts[ep][:, None] + offset).reshape(-1)
 
     def frames_at(self, ep: torch.Tensor, rng: torch.Generator) -> torch.Tensor:
         """ep (B,) -> (B, 3, 64, 64) float in [-1, 1]: one frame from anywhere in each episode."""
@@ -151,7 +181,7 @@ class MoCoGAN:
         with torch.random.fork_rng(devices=[]):  # the same weights whatever the device, global RNG untouched
             torch.manual_seed(seed)
             self.generator = VideoGenerator(num_tasks, cfg.dim_content, cfg.dim_motion, cfg.gen_base, cfg.task_bias,
-                                            cfg.task_bias_modes)
+                                            cfg.task_bias_modes, cfg.clip_len if cfg.task_bias_phases else 0)
             self.image_critic = ImageCritic(num_tasks, cfg.critic_base)
             self.video_critic = VideoCritic(num_tasks, cfg.video_critic_base or cfg.critic_base)
         for m in self._modules():
@@ -189,8 +219,7 @@ class MoCoGAN:
         if trajs.task.min() < 0 or trajs.task.max() >= self.num_tasks:
             raise ValueError(f"task ids must lie in [0, {self.num_tasks}), got {np.unique(trajs.task).tolist()}")
         bank = EpisodeBank(trajs, self.device)
-        seed_task_bias(self.generator, self.generator_ema, bank.frames,
-                       torch.as_tensor(trajs.frame_task(), device=self.device))
+        self._seed_bias(bank, trajs)
         for m in self._modules():
             m.train()
         before = self._generator_steps
@@ -201,6 +230,18 @@ class MoCoGAN:
         out["samples"] = out["updates"] * self._clips(batch_size) * self.cfg.clip_len  # real frames scored
         out["generator_updates"] = self._generator_steps - before
         return out
+
+    def _seed_bias(self, bank: EpisodeBank, trajs: Trajectories) -> None:
+        """Set the task bias of each task seen for the first time, from its real frames (a video of its episodes'
+        phases with `task_bias_phases`); a task set before keeps its trained bias."""
+        live, ema = self.generator.task_bias, self.generator_ema.task_bias
+        if isinstance(live, TaskBiasVideo):
+            ep = torch.arange(bank.num_episodes, device=self.device)
+            videos = bank.frames[bank.clip_index(ep, self.cfg.clip_len, None, "whole")]
+            ema.copy_tasks(live, live.set_from_videos(videos.unflatten(0, (len(ep), -1)), bank.task))
+        else:
+            seed_task_bias(self.generator, self.generator_ema, bank.frames,
+                           torch.as_tensor(trajs.frame_task(), device=self.device))
 
     def _train_step(self, bank: EpisodeBank, batch: int) -> dict[str, float]:
         """A critic update and, every `n_critic`-th step (rolled back or not), a generator update."""
@@ -218,7 +259,7 @@ class MoCoGAN:
         rng, t = self._train_rng, self.cfg.clip_len
         ep = bank.episodes(self._clips(batch), rng)
         task = bank.task[ep]
-        real_clips = bank.clips(ep, t, rng)
+        real_clips = bank.clips(ep, t, rng, self.cfg.clip_span)
         with torch.no_grad():
             fake_clips = self.generator.clips(task, t, rng)
         real_frames, fake_frames, frame_task = _frames_of(real_clips), _frames_of(fake_clips), task.repeat_interleave(t)
@@ -313,11 +354,15 @@ class MoCoGAN:
         gen.eval()
         try:
             task = torch.full((n,), task_id, dtype=torch.long, device=self.device)
-            z = gen.latents(task, int(lengths.max()), self._sample_rng)  # (n, L, D)
-            steps = torch.arange(z.shape[1], device=self.device)
-            wanted = steps[None, :] < torch.as_tensor(lengths, device=self.device)[:, None]
-            z = z[wanted]  # (sum(lengths), D), trajectory by trajectory
-            frames = [float_to_uint8(gen.render(c)) for c in z.split(self.cfg.render_chunk)]
+            if self.cfg.clip_span == "whole":
+                z, phase = _spread(gen.latents(task, self.cfg.clip_len, self._sample_rng), lengths)
+            else:
+                z = gen.latents(task, int(lengths.max()), self._sample_rng)  # (n, L, D)
+                steps = torch.arange(z.shape[1], device=self.device)
+                wanted = steps[None, :] < torch.as_tensor(lengths, device=self.device)[:, None]
+                z, phase = z[wanted], steps.expand(n, -1)[wanted].to(z.dtype)  # (sum(lengths), D), trajectory by trajectory
+            chunk = self.cfg.render_chunk
+            frames = [float_to_uint8(gen.render(c, p)) for c, p in zip(z.split(chunk), phase.split(chunk), strict=True)]
             flat = torch.cat(frames).cpu().numpy()
         finally:
             gen.train(was_training)
@@ -374,6 +419,32 @@ class MoCoGAN:
 
     def _modules(self) -> list[nn.Module]:
         return [self.generator, self.image_critic, self.video_critic]
+
+
+@TRAJECTORY_GENERATORS.register("mocogan_whole")
+class MoCoGANWhole(MoCoGAN):
+    """MoCoGAN whose clips are whole demonstrations (`clip_span="whole"`), with a bias video wherever it has a task
+    bias (`task_bias_phases`): the module docstring's variant, under a name of its own."""
+
+    def __init__(self, num_tasks: int, device: torch.device | str = "cpu", seed: int = 0, **hyperparams) -> None:
+        hyperparams.setdefault("clip_span", "whole")
+        hyperparams.setdefault("task_bias_phases", bool(hyperparams.get("task_bias", False)))
+        super().__init__(num_tasks, device, seed, **hyperparams)
+
+
+def _spread(z: torch.Tensor, lengths: np.ndarray) -> tuple[torch.Tensor, torch.Tensor]:
+    """z (n, T, D) whole-demonstration latents -> the latents of each trajectory's lengths[i] frames, at evenly
+    spaced phases from step 0 to T - 1 and linear between the two nearest steps, (sum(lengths), D), with those
+    phases (sum(lengths),)."""
+    t = z.shape[1]
+    traj = torch.as_tensor(np.repeat(np.arange(len(lengths)), lengths), device=z.device)
+    phase = torch.cat([torch.linspace(0, t - 1, int(n), device=z.device, dtype=z.dtype) if n > 1
+                       else torch.zeros(1, device=z.device, dtype=z.dtype) for n in lengths])
+    lo = phase.floor().long().clamp_(0, t - 1)
+    hi = (lo + 1).clamp_(max=t - 1)
+    frac = (phase - lo)[:, None]
+    a, b = z[traj, lo], z[traj, hi]
+    return a + frac * (b - a), phase
 
 
 def _frames_of(clips: torch.Tensor) -> torch.Tensor:

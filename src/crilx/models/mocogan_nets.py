@@ -18,7 +18,8 @@ import itertools
 import torch
 from torch import nn
 
-from crilx.models.dcgan import DCGANDecoder, DCGANEncoder, TaskBias, dcgan_init, one_hot
+from crilx.frames import uint8_to_float
+from crilx.models.dcgan import DCGANDecoder, DCGANEncoder, TaskBias, dcgan_init, one_hot, principal_group_means
 
 # Each of the video critic's four 3D convolutions has a temporal kernel of 4 without padding (as in
 # MoCoGAN) and so shortens a clip by 3 frames; a clip must leave at least one frame after them.
@@ -62,6 +63,52 @@ class MotionGRU(nn.Module):
         return out
 
 
+class TaskBiasVideo(TaskBias):
+    """A task's output bias as a short video: `phases` bias images, one for each evenly spaced point of its
+    demonstrations (from the first frame to the last), a frame at phase p adding the two nearest, interpolated.
+
+    Why: `TaskBias` gives a GAN the scene from its first step; a video generator with one bias image a clip draws
+    that scene standing still, and 200 critic steps (40 generator updates) teach its motion GRU no motion, so
+    tdgr replayed the first pose for the whole trajectory (`experiments/replay/README.md`, section 25). The
+    means at each phase draw the arm along the task's path from the start. With `modes` K > 1 the episodes fall
+    into K equal groups along the first principal component of their phase frames (for reach, where the arm
+    goes), each group's phase means a video: a summary of N/K episodes, never fewer than two, like `TaskBias`'s
+    group means. Memory: K x phases images a task, counted with the generator's weights.
+    """
+
+    def __init__(self, num_tasks: int, modes: int = 1, phases: int = 16) -> None:
+        super().__init__(num_tasks, modes)
+        if phases < 2:
+            raise ValueError(f"a bias video needs at least 2 phases, got {phases}")
+        self.phases = int(phases)
+        self.bias = nn.Parameter(torch.zeros(num_tasks * self.modes, self.phases, 3, *self.bias.shape[-2:]))
+
+    def forward(self, pre: torch.Tensor, task: torch.Tensor, mode: torch.Tensor | None = None,
+                phase: torch.Tensor | None = None) -> torch.Tensor:
+        """pre (B, 3, 64, 64), task (B,), mode (B,) or None, phase (B,) float in [0, phases - 1]."""
+        if phase is None:
+            raise ValueError("a bias video needs each frame's phase")
+        rows = (task * self.modes + (0 if mode is None else mode)) * self.phases
+        lo = phase.floor().long().clamp_(0, self.phases - 1)
+        hi = (lo + 1).clamp_(max=self.phases - 1)
+        frac = (phase - lo).clamp(0.0, 1.0)[:, None, None, None]
+        flat = self.bias.flatten(0, 1)  # (tasks * modes * phases, 3, 64, 64); index_select as TaskBias, for the bits
+        a, b = torch.index_select(flat, 0, rows + lo), torch.index_select(flat, 0, rows + hi)
+        return pre + a + frac * (b - a)
+
+    @torch.no_grad()
+    def set_from_videos(self, videos: torch.Tensor, tasks: torch.Tensor) -> list[int]:
+        """videos (E, phases, 64, 64, 3) uint8, each an episode at the phases, with tasks (E,): set the bias of
+        each task not set before; the tasks set."""
+        fresh = [int(t) for t in torch.unique(tasks) if not self.is_set[int(t)]]
+        for t in fresh:
+            eps = uint8_to_float(videos[tasks == t].flatten(0, 1)).unflatten(0, (-1, self.phases))
+            centres = principal_group_means(eps, self.modes)  # (K, phases, 3, 64, 64)
+            self.bias[t * self.modes : (t + 1) * self.modes] = torch.atanh(centres.clamp(-0.95, 0.95))
+            self.is_set[t] = True
+        return fresh
+
+
 class VideoGenerator(nn.Module):
     """Latents of whole clips, and frames rendered from them.
 
@@ -71,13 +118,20 @@ class VideoGenerator(nn.Module):
     """
 
     def __init__(self, num_tasks: int, dim_content: int = 50, dim_motion: int = 10, base: int = 64,
-                 task_bias: bool = False, task_bias_modes: int = 1) -> None:
+                 task_bias: bool = False, task_bias_modes: int = 1, task_bias_phases: int = 0) -> None:
+        """`task_bias_phases` P > 0: the task bias is a video of P phase images (`TaskBiasVideo`), and a
+        rendered frame needs its phase."""
         super().__init__()
         self.num_tasks, self.dim_content, self.dim_motion = num_tasks, dim_content, dim_motion
         self.motion = MotionGRU(dim_motion, dim_motion, num_tasks)
         self.frames = DCGANDecoder(self.latent_dim, base=base, out_channels=3, norm="batch", out_activation=False)
         self.frames.apply(dcgan_init)
-        self.task_bias = TaskBias(num_tasks, task_bias_modes) if task_bias else None  # (crilx.models.dcgan)
+        if not task_bias:
+            self.task_bias = None
+        elif task_bias_phases:
+            self.task_bias = TaskBiasVideo(num_tasks, task_bias_modes, task_bias_phases)
+        else:
+            self.task_bias = TaskBias(num_tasks, task_bias_modes)  # (crilx.models.dcgan)
 
     @property
     def latent_dim(self) -> int:
@@ -94,20 +148,25 @@ class VideoGenerator(nn.Module):
         per_step = [content[:, None, :].expand(-1, length, -1), motion, cond[:, None, :].expand(-1, length, -1)]
         return torch.cat(per_step, 2)
 
-    def render(self, latents: torch.Tensor) -> torch.Tensor:
-        """(M, latent_dim) -> (M, 3, 64, 64) frames in [-1, 1]."""
+    def render(self, latents: torch.Tensor, phase: torch.Tensor | None = None) -> torch.Tensor:
+        """(M, latent_dim) -> (M, 3, 64, 64) frames in [-1, 1]; `phase` (M,), each frame's step in its clip, for a
+        bias video."""
         pre = self.frames(latents)
         if self.task_bias is not None:
             # the latent ends with the one-hot task; its first coordinate, the clip's content code, picks the bias image
             task, mode = latents[:, -self.num_tasks :].argmax(1), self.task_bias.mode_of(latents[:, 0])
-            pre = self.task_bias(pre, task, mode)
+            if isinstance(self.task_bias, TaskBiasVideo):
+                pre = self.task_bias(pre, task, mode, phase)
+            else:
+                pre = self.task_bias(pre, task, mode)
         return torch.tanh(pre)
 
     def clips(self, task: torch.Tensor, length: int, rng: torch.Generator) -> torch.Tensor:
         """task (B,) int -> (B, 3, length, 64, 64) clips in [-1, 1], the layout Conv3d expects."""
         z = self.latents(task, length, rng)
         b = z.shape[0]
-        frames = self.render(z.reshape(b * length, -1))
+        phase = torch.arange(length, device=z.device, dtype=z.dtype).repeat(b)
+        frames = self.render(z.reshape(b * length, -1), phase)
         return frames.view(b, length, 3, 64, 64).transpose(1, 2)
 
 
