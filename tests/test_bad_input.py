@@ -43,6 +43,9 @@ BAD = [
      "generator.batch_std=std is unknown for generator=wgangp; allowed: none, mean, features"),
     (["+method=cril", "generator.task_bias_modes=0"], "generator.task_bias_modes=0 is invalid; allowed: 1, or K > 1"),
     (["+method=tdgr", "budget.gan_task_bias_modes=0"], "budget.gan_task_bias_modes=0 is invalid; allowed: 1, or K > 1"),
+    (["+method=tdgr", "budget.video_span=strided"], "budget.video_span=strided is unknown; allowed: contiguous, whole"),
+    (["+method=tdgr", "generator.task_bias_phases=true"],  # phases of contiguous clips
+     "generator.task_bias_phases=true is invalid here; allowed: with generator.task_bias=true and whole clips"),
     (["+method=cril", "budget.gan_task_bias=false", "budget.gan_task_bias_modes=1", "generator.task_bias_modes=4"],
      "generator.task_bias_modes=4 is invalid; allowed: 1, or K > 1 with generator.task_bias=true"),
     (["+method=dgr", "budget.gan_task_bias=false"],  # the quick preset's four bias images need the bias

@@ -243,8 +243,10 @@ def test_whole_span_options_are_validated() -> None:
     with pytest.raises(ValueError, match="task_bias_phases"):
         build(clip_span="whole", task_bias_phases=True)  # a bias video needs the task bias
     whole = TRAJECTORY_GENERATORS.build("mocogan_whole", num_tasks=2, seed=0, **TINY, task_bias=True)
-    assert (whole.cfg.clip_span, whole.cfg.task_bias_phases) == ("whole", True)
+    assert (whole.cfg.clip_span, whole.cfg.task_bias_phases) == ("whole", True)  # a bias video wherever it can be
     assert TRAJECTORY_GENERATORS.build("mocogan_whole", num_tasks=2, seed=0, **TINY).cfg.task_bias_phases is False
+    assert build(task_bias=True).cfg.task_bias_phases is False
+    assert build(task_bias=True, clip_span="whole").cfg == whole.cfg  # the name is the setting
 
 
 def _column(frames: np.ndarray) -> np.ndarray:

@@ -74,6 +74,7 @@ class BudgetSchema:
     predictor_steps: int = 1000
     predictor_batch: int = 64
     video_clip: int = 16
+    video_span: str = "contiguous"
     gan_width: int = 64
     gan_task_bias: bool = False
     gan_task_bias_modes: int = 1
@@ -232,7 +233,7 @@ class MoCoGANSchema(FitSchema):
     task_bias: bool = False
     task_bias_modes: int = 1
     clip_span: str = "contiguous"
-    task_bias_phases: bool = False
+    task_bias_phases: bool | None = None
 
 
 @dataclass

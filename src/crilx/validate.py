@@ -89,6 +89,16 @@ def check_settings(cfg: DictConfig) -> None:
     if cfg.budget.imagine_end not in IMAGINATION_ENDS:
         raise ConfigError(f"budget.imagine_end={cfg.budget.imagine_end} is unknown; allowed: "
                           f"{', '.join(IMAGINATION_ENDS)}")
+    from crilx.models.mocogan import CLIP_SPANS
+
+    generator = cfg.get("generator") or {}
+    for key, span in (("budget.video_span", cfg.budget.get("video_span")), ("generator.clip_span",
+                                                                           generator.get("clip_span"))):
+        if span is not None and span not in CLIP_SPANS:
+            raise ConfigError(f"{key}={span} is unknown; allowed: {', '.join(CLIP_SPANS)}")
+    if generator.get("task_bias_phases") and not (generator.get("task_bias") and generator.get("clip_span") == "whole"):
+        raise ConfigError("generator.task_bias_phases=true is invalid here; allowed: with generator.task_bias=true "
+                          "and whole clips (budget.video_span=whole or generator=mocogan_whole), else null or false")
     if cfg.train.bf16:
         import torch
 
@@ -98,7 +108,6 @@ def check_settings(cfg: DictConfig) -> None:
         if not native_bf16(device):
             raise ConfigError("train.bf16=true is invalid here: this machine has no native bf16 (AMX, AVX-512 BF16 "
                               "or a bf16 GPU), where autocast is slower than fp32; allowed: train.bf16=false")
-    generator = cfg.get("generator") or {}
     for key, modes, bias in (("budget.gan_task_bias", cfg.budget.get("gan_task_bias_modes"), cfg.budget.gan_task_bias),
                              ("generator.task_bias", generator.get("task_bias_modes"), generator.get("task_bias"))):
         if modes is not None and (modes < 1 or (modes > 1 and not bias)):

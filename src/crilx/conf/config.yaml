@@ -63,6 +63,9 @@ budget:
   predictor_steps: 1000
   predictor_batch: 64
   video_clip: 16        # frames per clip the video critic sees (>= 13)
+  video_span: contiguous  # what such a clip is: contiguous (MoCoGAN's: that many consecutive frames) or whole (each
+                          # demonstration at that many evenly spaced frames, a task bias then a bias video;
+                          # crilx.models.mocogan)
   gan_width: 64         # base channels of the image generators and critics (the paper's 64)
   gan_task_bias: false  # GAN generators add a per-task output-bias image set from the task's mean real frame
                         # (crilx.models.wgangp): the scene from the first step, for budgets of a few hundred steps

@@ -86,8 +86,9 @@ class MoCoGANConfig:
     """with task_bias: K bias images a task, the means of K groups of its real frames; a clip's content code picks one"""
     clip_span: str = "contiguous"
     """a key of CLIP_SPANS: what a real clip is, `clip_len` consecutive frames (MoCoGAN's) or the whole demonstration"""
-    task_bias_phases: bool = False
-    """with task_bias and clip_span whole: the bias is a video of clip_len phase images (`TaskBiasVideo`)"""
+    task_bias_phases: bool | None = None
+    """the task bias as a video of clip_len phase images (`TaskBiasVideo`); None: wherever there is a task bias and
+    the clips are whole (phases of contiguous clips mean nothing)"""
     log_every: int = 100
     """steps between calls of `fit`'s `log`"""
     render_chunk: int = 512
@@ -105,6 +106,8 @@ class MoCoGANConfig:
             raise ValueError("n_critic, log_every and render_chunk must be positive")
         if self.clip_span not in CLIP_SPANS:
             raise ValueError(f"clip_span={self.clip_span!r} is unknown; allowed: {', '.join(CLIP_SPANS)}")
+        if self.task_bias_phases is None:
+            object.__setattr__(self, "task_bias_phases", bool(self.task_bias and self.clip_span == "whole"))
         if self.task_bias_phases and not (self.task_bias and self.clip_span == "whole"):
             raise ValueError("task_bias_phases=true needs task_bias=true and clip_span='whole' (phases of whole "
                              "demonstrations)")
@@ -424,11 +427,11 @@ class MoCoGAN:
 @TRAJECTORY_GENERATORS.register("mocogan_whole")
 class MoCoGANWhole(MoCoGAN):
     """MoCoGAN whose clips are whole demonstrations (`clip_span="whole"`), with a bias video wherever it has a task
-    bias (`task_bias_phases`): the module docstring's variant, under a name of its own."""
+    bias: the module docstring's variant, under a name of its own (`generator=mocogan` with
+    `budget.video_span=whole` is the same)."""
 
     def __init__(self, num_tasks: int, device: torch.device | str = "cpu", seed: int = 0, **hyperparams) -> None:
         hyperparams.setdefault("clip_span", "whole")
-        hyperparams.setdefault("task_bias_phases", bool(hyperparams.get("task_bias", False)))
         super().__init__(num_tasks, device, seed, **hyperparams)
 
 

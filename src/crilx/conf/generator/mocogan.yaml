@@ -12,6 +12,7 @@ batch_size: ${budget.generator_batch}
 gen_base: ${budget.gan_width}
 critic_base: ${budget.gan_width}
 clip_len: ${budget.video_clip}
+clip_span: ${budget.video_span}   # contiguous (MoCoGAN's) or whole demonstrations (crilx.models.mocogan)
 lr: 2.0e-4
 betas: [0.0, 0.9]
 n_critic: 5
