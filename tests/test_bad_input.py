@@ -44,7 +44,7 @@ BAD = [
     (["+method=cril", "generator.task_bias_modes=0"], "generator.task_bias_modes=0 is invalid; allowed: 1, or K > 1"),
     (["+method=tdgr", "budget.gan_task_bias_modes=0"], "budget.gan_task_bias_modes=0 is invalid; allowed: 1, or K > 1"),
     (["+method=tdgr", "budget.video_span=strided"], "budget.video_span=strided is unknown; allowed: contiguous, whole"),
-    (["+method=tdgr", "generator.task_bias_phases=true"],  # phases of contiguous clips
+    (["+method=tdgr", "budget.video_span=contiguous", "generator.task_bias_phases=true"],  # phases of contiguous clips
      "generator.task_bias_phases=true is invalid here; allowed: with generator.task_bias=true and whole clips"),
     (["+method=cril", "budget.gan_task_bias=false", "budget.gan_task_bias_modes=1", "generator.task_bias_modes=4"],
      "generator.task_bias_modes=4 is invalid; allowed: 1, or K > 1 with generator.task_bias=true"),

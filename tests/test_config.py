@@ -59,6 +59,11 @@ def test_presets_set_budgets_that_components_read():
     assert {compose_config([f"+method={m}", "preset=smoke"]).generator.task_bias_modes
             for m in ("cril", "dgr", "tdgr")} == {1}
     assert {compose_config([f"+method={m}"]).generator.task_bias_modes for m in ("cril", "dgr", "tdgr")} == {4}
+    # what a video clip is, one budget rule for every video generator: MoCoGAN's contiguous clips by default
+    assert compose_config(["+method=tdgr", "preset=paper"]).generator.clip_span == "contiguous"
+    assert compose_config(["+method=tdgr", "preset=smoke", "budget.video_span=contiguous"]).generator.clip_span == (
+        "contiguous")
+    assert {compose_config(["+method=tdgr", f"preset={p}"]).generator.clip_span for p in ("quick", "smoke")} == {"whole"}
     # the quick preset's replay rules reach every method they apply to alike
     quick = {m: compose_config([f"+method={m}"]) for m in ("cril", "cril_vae", "dgr", "tdgr")}
     assert {c.replay.soft_labels for c in quick.values()} == {True}

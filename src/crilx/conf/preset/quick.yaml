@@ -45,6 +45,10 @@ budget:
                          # (experiments/replay/README.md, section 14); about 9 more minutes a cril run
   predictor_batch: 32
   video_clip: 16
+  video_span: whole   # tdgr's MoCoGAN sees each demonstration whole and draws from a bias video (four group means at
+                      # each of 16 phases): its replay stood still at the first pose before; tdgr 0.349 -> 0.824
+                      # success, paired +0.476 [+0.430, +0.521], five seeds, AVX-512 AMD EPYC, the same step cost
+                      # (experiments/quick_first_frames/tdgr_whole/NOTES.md); 40.4 MB kept against 22.7
   gan_width: 32
   gan_task_bias: true   # 200 critic steps draw noise without it (experiments/replay/README.md)
   gan_task_bias_modes: 4  # four bias images a task: one draws reach's first frames without a goal (section 10, 12)

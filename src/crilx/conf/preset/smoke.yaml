@@ -18,6 +18,7 @@ budget:
   predictor_steps: 40
   predictor_batch: 32
   video_clip: 13
+  video_span: whole   # the quick preset's clips, so the tests run its path end to end
   gan_width: 16
   gan_task_bias: true
   predictor_width: 16
