@@ -8,7 +8,7 @@ import numpy as np
 import torch
 
 from conftest import run_tiny
-from crilx.models.registry import PREDICTORS
+from crilx.models.registry import PREDICTORS, TRAJECTORY_GENERATORS
 from crilx.synthetic import demonstrations
 from crilx.train.fit_cache import FitCache, digest
 
@@ -147,3 +147,18 @@ def test_the_digest_names_contents_not_addresses():
     assert digest({"x": a, "y": (1, 2)}) == digest({"y": (1, 2), "x": b.clone()})
     assert digest([a, a]) != digest([a, b]), "one object met twice is not two equal objects"
     assert digest(torch.zeros(3)) != digest(torch.zeros(3, dtype=torch.float64))
+
+
+def test_a_video_generator_fit_is_loaded_too(tmp_path):
+    """MoCoGAN's GRU holds weak references to its own weights: named by what they point at, its fits are cached."""
+    def build():
+        return TRAJECTORY_GENERATORS.build("mocogan_whole", num_tasks=2, seed=1, gen_base=4, critic_base=4,
+                                           clip_len=13, n_critic=2, dim_content=6, dim_motion=4, task_bias=True)
+
+    cache, data = FitCache(tmp_path / "fits"), _data()
+    made, twin = build(), build()
+    first, loaded = cache.once(made, (data, 3, 4), lambda: made.fit(data, 3, 4), "generator")
+    again, hit = cache.once(twin, (data, 3, 4), lambda: twin.fit(data, 3, 4), "generator")
+    assert (loaded, hit) == (False, True) and again == first and digest(twin) == digest(made)
+    nxt = [m.fit(data, 2, 4) for m in (made, twin)]
+    assert nxt[0]["loss_critic"] == nxt[1]["loss_critic"] and nxt[0]["generator_updates"] == nxt[1]["generator_updates"]

@@ -318,6 +318,8 @@ class MoCoGAN:
         for _ in range(passes):
             task = bank.task[bank.episodes(self._clips(batch), self._train_rng)]
             self.generator_ema.clips(task, self.cfg.clip_len, self._train_rng)
+        for m in bns:
+            m.momentum = 0.1  # as built: a fit loaded from the fit cache leaves the same module (only these passes use it)
         self.generator_ema.eval()
 
     def _critic_terms(

@@ -34,6 +34,7 @@ import logging
 import os
 import time
 import types
+import weakref
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any, TypeVar
@@ -110,6 +111,9 @@ class _Walker:
         elif isinstance(o, np.random.Generator):
             self.put("np.Generator")
             self.walk(o.bit_generator.state)
+        elif isinstance(o, weakref.ref):  # a GRU's references to its own weights: named by what they point at
+            self.put("weakref")
+            self.walk(o())
         elif isinstance(o, (DictConfig, ListConfig)):
             self.put("omegaconf")
             self.walk(OmegaConf.to_container(o, resolve=True))
