@@ -142,7 +142,10 @@ class TaskBias(nn.Module):
         self.bias = nn.Parameter(torch.zeros(num_tasks * self.modes, 3, IMAGE_SIZE, IMAGE_SIZE))
         self.register_buffer("is_set", torch.zeros(num_tasks, dtype=torch.bool))
 
-    def forward(self, pre: torch.Tensor, task: torch.Tensor, mode: torch.Tensor | None = None) -> torch.Tensor:
+    def forward(self, pre: torch.Tensor, task: torch.Tensor, mode: torch.Tensor | None = None,
+                phase: torch.Tensor | None = None) -> torch.Tensor:
+        """`phase`, each frame's place in its clip, is for a bias video (`crilx.models.mocogan_nets.TaskBiasVideo`):
+        one image a task has none."""
         # index_select, not bias[rows]: the latter's backward scatters with accumulation, whose sums over repeated
         # rows come in a thread-dependent order on a multi-threaded CPU (a fit then differs run to run); this one
         # adds them in batch order, the order one thread uses, so both give the same bits
@@ -159,10 +162,15 @@ class TaskBias(nn.Module):
     @torch.no_grad()
     def set_from(self, images: torch.Tensor, tasks: torch.Tensor) -> list[int]:
         """images (N, 64, 64, 3) uint8 with tasks (N,): set the bias of each task not set before; the tasks set."""
+        return self.set_tasks(tasks, lambda t: uint8_to_float(images[tasks == t]))
+
+    @torch.no_grad()
+    def set_tasks(self, tasks: torch.Tensor, samples: Callable[[int], torch.Tensor]) -> list[int]:
+        """Set the bias of each of `tasks` not set before to the K group means of `samples(task)` (N, *bias image
+        shape) floats in [-1, 1]; the tasks set."""
         fresh = [int(t) for t in torch.unique(tasks) if not self.is_set[int(t)]]
         for t in fresh:
-            frames = uint8_to_float(images[tasks == t])
-            centres = principal_group_means(frames, self.modes)
+            centres = principal_group_means(samples(t), self.modes)
             self.bias[t * self.modes : (t + 1) * self.modes] = torch.atanh(centres.clamp(-0.95, 0.95))
             self.is_set[t] = True
         return fresh

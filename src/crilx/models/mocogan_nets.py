@@ -19,7 +19,7 @@ import torch
 from torch import nn
 
 from crilx.frames import uint8_to_float
-from crilx.models.dcgan import DCGANDecoder, DCGANEncoder, TaskBias, dcgan_init, one_hot, principal_group_means
+from crilx.models.dcgan import DCGANDecoder, DCGANEncoder, TaskBias, dcgan_init, one_hot
 
 # Each of the video critic's four 3D convolutions has a temporal kernel of 4 without padding (as in
 # MoCoGAN) and so shortens a clip by 3 frames; a clip must leave at least one frame after them.
@@ -100,13 +100,8 @@ class TaskBiasVideo(TaskBias):
     def set_from_videos(self, videos: torch.Tensor, tasks: torch.Tensor) -> list[int]:
         """videos (E, phases, 64, 64, 3) uint8, each an episode at the phases, with tasks (E,): set the bias of
         each task not set before; the tasks set."""
-        fresh = [int(t) for t in torch.unique(tasks) if not self.is_set[int(t)]]
-        for t in fresh:
-            eps = uint8_to_float(videos[tasks == t].flatten(0, 1)).unflatten(0, (-1, self.phases))
-            centres = principal_group_means(eps, self.modes)  # (K, phases, 3, 64, 64)
-            self.bias[t * self.modes : (t + 1) * self.modes] = torch.atanh(centres.clamp(-0.95, 0.95))
-            self.is_set[t] = True
-        return fresh
+        return self.set_tasks(tasks, lambda t: uint8_to_float(videos[tasks == t].flatten(0, 1)).unflatten(
+            0, (-1, self.phases)))  # (E, phases, 3, 64, 64): the groups are of whole episodes
 
 
 class VideoGenerator(nn.Module):
@@ -155,10 +150,7 @@ class VideoGenerator(nn.Module):
         if self.task_bias is not None:
             # the latent ends with the one-hot task; its first coordinate, the clip's content code, picks the bias image
             task, mode = latents[:, -self.num_tasks :].argmax(1), self.task_bias.mode_of(latents[:, 0])
-            if isinstance(self.task_bias, TaskBiasVideo):
-                pre = self.task_bias(pre, task, mode, phase)
-            else:
-                pre = self.task_bias(pre, task, mode)
+            pre = self.task_bias(pre, task, mode, phase)
         return torch.tanh(pre)
 
     def clips(self, task: torch.Tensor, length: int, rng: torch.Generator) -> torch.Tensor:
