@@ -261,3 +261,47 @@ def test_a_cril_run_with_the_leg_cap_keeps_each_task_s_runs_and_replays_no_longe
     # the same imagined trajectories (stage 0 is the same), ended earlier where a leg ran too long
     assert capped["replay_stats"][1]["replay_episodes"] == plain["replay_stats"][1]["replay_episodes"]
     assert capped["replay_stats"][1]["replay_frames"] < plain["replay_stats"][1]["replay_frames"]
+
+
+def test_the_predictor_learns_from_what_predictor_data_names(tmp_path, monkeypatch):
+    from types import SimpleNamespace
+
+    from crilx.replay.cril import CRIL
+    from crilx.train.fit_cache import FitCache
+    from crilx.trajectories import Trajectories
+
+    rng = np.random.default_rng(0)
+
+    def episodes(n, length):
+        return [(rng.integers(0, 255, (length, 64, 64, 3), dtype=np.uint8), np.r_[np.ones(length - 1), STOP])
+                for _ in range(n)]
+
+    real = Trajectories.from_episodes(episodes(2, 4), 1)
+    mixed = Trajectories.concat([real, Trajectories.from_episodes(episodes(3, 5), 0, replayed=True)])
+    cfg = tiny_config(tmp_path, "cril")
+    seen = {}
+    for rule in ("mixed", "real"):
+        cril = CRIL(cfg, 3, torch.device("cpu"), 0, 1.0, predictor_data=rule)
+        done = {"updates": 0, "samples": 0}
+
+        def fit(data, *args, rule=rule, **kwargs):
+            seen[rule] = data
+            return done
+
+        monkeypatch.setattr(cril.generator, "fit", lambda *a, **k: done)
+        monkeypatch.setattr(cril.predictor, "fit", fit)
+        ctx = SimpleNamespace(tasks=[1], last=False, held=2, fits=FitCache(None), heldout=None, progress=False,
+                              log=lambda *a: None)
+        cril.after_task(ctx, real, mixed)
+    assert seen["mixed"] is mixed  # the paper's: the imagined replay of task 0 too
+    assert seen["real"] is real and not seen["real"].replayed  # the new task's own demonstrations only
+    with pytest.raises(ValueError, match="replay.predictor_data=imagined is unknown; allowed: mixed, real"):
+        CRIL(cfg, 3, torch.device("cpu"), 0, 1.0, predictor_data="imagined")
+
+
+def test_an_unknown_predictor_data_is_refused_before_any_work(tmp_path):
+    from crilx.config import ConfigError
+    from crilx.validate import validate
+
+    with pytest.raises(ConfigError, match="replay.predictor_data=imagined is unknown; allowed: mixed, real"):
+        validate(tiny_config(tmp_path, "cril", "replay.predictor_data=imagined"))

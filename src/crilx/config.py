@@ -183,6 +183,7 @@ class CRILReplaySchema(ReplaySchema):
     soft_labels: bool = False  # label imagined frames with the previous policy's distribution (distillation)
     labeller: str = "previous"  # a value of crilx.replay.cril.LABELLERS: who imagines and labels an earlier task
     leg_cap: bool = False  # no imagined leg longer than the task's longest real one of that move
+    predictor_data: str = "mixed"  # a key of crilx.replay.cril.PREDICTOR_DATA: what the predictor learns from
 
 
 @dataclass

@@ -78,6 +78,7 @@ NEUTRAL_SETTINGS: dict[str, Any] = {
     "predictor.anchor_mask_weight": 0.0,
     "budget.imagine_leg_cap": False,
     "replay.leg_cap": False,
+    "replay.predictor_data": "mixed",
 }
 
 # Settings that only an offline strategy (one stage over several tasks) reads: left out of every other run's digest

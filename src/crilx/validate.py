@@ -71,7 +71,7 @@ def check_settings(cfg: DictConfig) -> None:
         raise ConfigError(f"train.weight_average={average} is invalid; allowed: a decay in [0, 1) (0: off)")
     if not cfg.budget.scale > 0:
         raise ConfigError(f"budget.scale={cfg.budget.scale} is invalid; allowed: a number > 0 (1: the preset's budgets)")
-    from crilx.replay.cril import IMAGINATION_ENDS, LABELLERS
+    from crilx.replay.cril import IMAGINATION_ENDS, LABELLERS, PREDICTOR_DATA
     from crilx.replay.generative import STEP_RULES
 
     if cfg.budget.replay_steps_per not in STEP_RULES:
@@ -133,6 +133,9 @@ def check_settings(cfg: DictConfig) -> None:
     labeller = (cfg.get("replay") or {}).get("labeller")
     if labeller is not None and labeller not in LABELLERS:
         raise ConfigError(f"replay.labeller={labeller} is unknown; allowed: {', '.join(LABELLERS)}")
+    seen = (cfg.get("replay") or {}).get("predictor_data")
+    if seen is not None and seen not in PREDICTOR_DATA:
+        raise ConfigError(f"replay.predictor_data={seen} is unknown; allowed: {', '.join(PREDICTOR_DATA)}")
     tau = cfg.eval.get("stop_threshold")
     if tau is not None and not 0.0 < tau <= 1.0:
         raise ConfigError(f"eval.stop_threshold={tau} is invalid; allowed: a probability in (0, 1], or null (argmax)")

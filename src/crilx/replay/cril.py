@@ -115,6 +115,17 @@ def end_on_leg_cap(actions: np.ndarray, lengths: np.ndarray, stops: np.ndarray, 
 # task was learned (a copy of its weights kept a task), so that a task's labels are not handed down through replay
 LABELLERS = ("previous", "learned")
 
+# What the predictor learns from after a stage. "mixed": the stage's real demonstrations and its imagined replay of
+# the earlier tasks, the paper's; from the second stage on it then learns earlier tasks' motion from its own
+# rollouts, and what those rollouts lost (the goal marker, the arm's outline late in a reach trajectory) it learns
+# as the motion. "real": the new task's real transitions only, warm-started from the last stage's weights; the
+# arm's motion under a move is the same in every task, so the model keeps it from real frames alone, at the risk
+# of forgetting what only an earlier task's objects do.
+PREDICTOR_DATA: dict[str, Any] = {
+    "mixed": lambda real, mixed: mixed,
+    "real": lambda real, mixed: real,
+}
+
 
 @torch.inference_mode()
 def imagine(
@@ -196,7 +207,7 @@ class CRIL:
 
     def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int, length_margin: float,
                  imagine_end: str = "argmax", episode_factor: int = 1, soft_labels: bool = False,
-                 labeller: str = "previous", leg_cap: bool = False) -> None:
+                 labeller: str = "previous", leg_cap: bool = False, predictor_data: str = "mixed") -> None:
         """`episode_factor` k: each earlier task is replayed as k x (the new task's demonstrations) imagined
         trajectories (1: as many as a rehearsal memory holds, the parity rule). The policy's budget stays the same;
         more first frames only spread that budget over more of the generator's scenes. `soft_labels`: each imagined
@@ -205,7 +216,7 @@ class CRIL:
         `labeller` (one of LABELLERS): with "learned", each earlier task is imagined and labelled by the policy as
         it was when that task was learned, its one real stage, instead of by a policy that has since learned it
         again from replay only. `leg_cap`: no imagined leg longer than the task's longest real one of that move
-        (`end_on_leg_cap`)."""
+        (`end_on_leg_cap`). `predictor_data` (a key of PREDICTOR_DATA): what the predictor learns from."""
         self.device = device
         self.generator, self.gen_budget = build_part(cfg, FRAME_GENERATOR, num_tasks, device, seed)
         self.predictor, self.pred_budget = build_part(cfg, PREDICTOR, num_tasks, device, seed + 7,
@@ -222,6 +233,9 @@ class CRIL:
             raise ValueError(f"replay.labeller={labeller} is unknown; allowed: {', '.join(LABELLERS)}")
         self.labeller = labeller
         self.leg_cap = bool(leg_cap)
+        if predictor_data not in PREDICTOR_DATA:
+            raise ValueError(f"replay.predictor_data={predictor_data} is unknown; allowed: {', '.join(PREDICTOR_DATA)}")
+        self.predictor_data = predictor_data
         self.learned: dict[int, dict[str, torch.Tensor]] = {}  # labeller=learned: per task, the policy's weights
         self.caps: dict[int, int] = {}  # per learned task: the longest demonstration, the rollout cap
         self.shortest: dict[int, int] = {}  # per learned task: the shortest demonstration
@@ -261,8 +275,9 @@ class CRIL:
         first = mixed.first_frames()
         g = fit_once(ctx, self.generator, self.gen_budget, "generator", (first, mixed.task), lambda n, b:
                      self.generator.fit(first, mixed.task, n, b, progress=ctx.progress, log=ctx.log))
-        p = fit_once(ctx, self.predictor, self.pred_budget, "predictor", (mixed,), lambda n, b:
-                     self.predictor.fit(mixed, n, b, progress=ctx.progress, log=ctx.log))
+        seen = PREDICTOR_DATA[self.predictor_data](real, mixed)
+        p = fit_once(ctx, self.predictor, self.pred_budget, "predictor", (seen,), lambda n, b:
+                     self.predictor.fit(seen, n, b, progress=ctx.progress, log=ctx.log))
         if ctx.heldout is not None:
             errors = {ctx.task_names[t]: self.predictor.open_loop_error(ctx.heldout(t)) for t in ctx.tasks}
             save_json(ctx.diag_dir, "predictor_open_loop.json", errors)
