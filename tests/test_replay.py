@@ -280,8 +280,8 @@ def test_the_predictor_learns_from_what_predictor_data_names(tmp_path, monkeypat
     mixed = Trajectories.concat([real, Trajectories.from_episodes(episodes(3, 5), 0, replayed=True)])
     cfg = tiny_config(tmp_path, "cril")
     seen = {}
-    for rule in ("mixed", "real"):
-        cril = CRIL(cfg, 3, torch.device("cpu"), 0, 1.0, predictor_data=rule)
+    for rule in ("mixed", "real", "early"):
+        cril = CRIL(cfg, 3, torch.device("cpu"), 0, 1.0, predictor_data=rule, predictor_depth=3)
         done = {"updates": 0, "samples": 0}
 
         def fit(data, *args, rule=rule, **kwargs):
@@ -295,8 +295,16 @@ def test_the_predictor_learns_from_what_predictor_data_names(tmp_path, monkeypat
         cril.after_task(ctx, real, mixed)
     assert seen["mixed"] is mixed  # the paper's: the imagined replay of task 0 too
     assert seen["real"] is real and not seen["real"].replayed  # the new task's own demonstrations only
+    early = seen["early"]  # the real episodes whole, each imagined one's first 3 frames
+    assert early.lengths.tolist() == [4, 4, 3, 3, 3] and early.task.tolist() == [1, 1, 0, 0, 0]
+    imagined = mixed.of_task(0)
+    for i in range(3):
+        np.testing.assert_array_equal(early.episode(2 + i)[0], imagined.episode(i)[0][:3])
+        np.testing.assert_array_equal(early.episode(2 + i)[1], imagined.episode(i)[1][:3])
     with pytest.raises(ValueError, match="replay.predictor_data=imagined is unknown; allowed: mixed, real"):
         CRIL(cfg, 3, torch.device("cpu"), 0, 1.0, predictor_data="imagined")
+    with pytest.raises(ValueError, match="replay.predictor_depth=1 is invalid"):
+        CRIL(cfg, 3, torch.device("cpu"), 0, 1.0, predictor_data="early", predictor_depth=1)
 
 
 def test_an_unknown_predictor_data_is_refused_before_any_work(tmp_path):
@@ -305,3 +313,5 @@ def test_an_unknown_predictor_data_is_refused_before_any_work(tmp_path):
 
     with pytest.raises(ConfigError, match="replay.predictor_data=imagined is unknown; allowed: mixed, real"):
         validate(tiny_config(tmp_path, "cril", "replay.predictor_data=imagined"))
+    with pytest.raises(ConfigError, match="replay.predictor_depth=1 is invalid; allowed: a whole number >= 2"):
+        validate(tiny_config(tmp_path, "cril", "replay.predictor_depth=1"))

@@ -41,3 +41,17 @@ def test_executed_moves_follow_every_view_and_feed_transitions():
     joined = Trajectories.concat([t, plain])
     assert joined.moves.tolist() == [2, 1, 0, 4, 0, 5, 0] and plain.executed.tolist() == [5, 0]
     assert Trajectories.concat([plain, plain]).moves is None
+
+
+def test_head_keeps_each_episode_s_first_frames_and_their_labels():
+    frames = np.arange(5, dtype=np.uint8)[:, None, None, None] * np.ones((1, 64, 64, 3), np.uint8)
+    targets = np.eye(7, dtype=np.float32)[[1, 1, 0, 3, 0]]
+    t = Trajectories(frames, np.array([1, 1, 0, 3, 0]), np.array([3, 5]), np.array([0, 1]),
+                     moves=np.array([2, 1, 0, 4, 0]), targets=targets, replayed=True)
+    two = t.head(2)
+    assert two.lengths.tolist() == [2, 2] and two.frames[:, 0, 0, 0].tolist() == [0, 1, 3, 4]
+    assert two.actions.tolist() == [1, 1, 3, 0] and two.moves.tolist() == [2, 1, 4, 0]
+    assert two.targets.argmax(1).tolist() == [1, 1, 3, 0] and two.replayed and two.task.tolist() == [0, 1]
+    assert t.head(9).lengths.tolist() == [3, 2]  # a shorter episode whole
+    with pytest.raises(ValueError, match="k >= 1"):
+        t.head(0)

@@ -184,6 +184,7 @@ class CRILReplaySchema(ReplaySchema):
     labeller: str = "previous"  # a value of crilx.replay.cril.LABELLERS: who imagines and labels an earlier task
     leg_cap: bool = False  # no imagined leg longer than the task's longest real one of that move
     predictor_data: str = "mixed"  # a key of crilx.replay.cril.PREDICTOR_DATA: what the predictor learns from
+    predictor_depth: int = 20  # with predictor_data=early: the imagined frames a trajectory the predictor learns from
 
 
 @dataclass

@@ -79,6 +79,7 @@ NEUTRAL_SETTINGS: dict[str, Any] = {
     "budget.imagine_leg_cap": False,
     "replay.leg_cap": False,
     "replay.predictor_data": "mixed",
+    "replay.predictor_depth": 20,
 }
 
 # Settings that only an offline strategy (one stage over several tasks) reads: left out of every other run's digest

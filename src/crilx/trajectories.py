@@ -155,6 +155,24 @@ class Trajectories:
             None if self.targets is None else self.targets[index],
         )
 
+    def head(self, k: int) -> Trajectories:
+        """A copy holding each episode's first `k` frames (all of a shorter one)."""
+        if k < 1:
+            raise ValueError(f"head needs k >= 1 frames an episode, got {k}")
+        if not self.num_episodes:
+            return Trajectories.empty()
+        starts, ends = self.episode_starts, np.minimum(self.episode_ends, self.episode_starts + k)
+        index = np.concatenate([np.arange(s, e) for s, e in zip(starts, ends)])
+        return Trajectories(
+            np.ascontiguousarray(self.frames[index]),
+            self.actions[index],
+            np.cumsum(ends - starts).astype(np.int64),
+            self.task.copy(),
+            self.replayed,
+            None if self.moves is None else self.moves[index],
+            None if self.targets is None else self.targets[index],
+        )
+
     def of_task(self, task: int) -> Trajectories:
         return self.select(np.flatnonzero(self.task == task))
 

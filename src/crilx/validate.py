@@ -136,6 +136,10 @@ def check_settings(cfg: DictConfig) -> None:
     seen = (cfg.get("replay") or {}).get("predictor_data")
     if seen is not None and seen not in PREDICTOR_DATA:
         raise ConfigError(f"replay.predictor_data={seen} is unknown; allowed: {', '.join(PREDICTOR_DATA)}")
+    depth = (cfg.get("replay") or {}).get("predictor_depth")
+    if depth is not None and not (isinstance(depth, int) and depth >= 2):
+        raise ConfigError(f"replay.predictor_depth={depth} is invalid; allowed: a whole number >= 2 (the imagined "
+                          "frames a trajectory the predictor learns from with predictor_data=early)")
     tau = cfg.eval.get("stop_threshold")
     if tau is not None and not 0.0 < tau <= 1.0:
         raise ConfigError(f"eval.stop_threshold={tau} is invalid; allowed: a probability in (0, 1], or null (argmax)")

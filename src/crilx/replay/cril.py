@@ -115,15 +115,19 @@ def end_on_leg_cap(actions: np.ndarray, lengths: np.ndarray, stops: np.ndarray, 
 # task was learned (a copy of its weights kept a task), so that a task's labels are not handed down through replay
 LABELLERS = ("previous", "learned")
 
-# What the predictor learns from after a stage. "mixed": the stage's real demonstrations and its imagined replay of
-# the earlier tasks, the paper's; from the second stage on it then learns earlier tasks' motion from its own
-# rollouts, and what those rollouts lost (the goal marker, the arm's outline late in a reach trajectory) it learns
-# as the motion. "real": the new task's real transitions only, warm-started from the last stage's weights; the
-# arm's motion under a move is the same in every task, so the model keeps it from real frames alone, at the risk
-# of forgetting what only an earlier task's objects do.
+# What the predictor learns from after a stage, from (the stage's real demonstrations, them mixed with the imagined
+# replay of the earlier tasks, a depth). "mixed": all of it, the paper's; from the second stage on it then learns
+# earlier tasks' motion from its own rollouts, and what those rollouts lost (the goal marker, the arm's outline late
+# in a reach trajectory) it learns as the motion. "real": the new task's real transitions only, warm-started from
+# the last stage's weights: the earlier tasks' scenes stay sharp and their motion is lost (reach's rise:
+# experiments/quick_first_frames/cril_predictor_real/). "early": the real transitions and the first `depth` frames
+# of each imagined trajectory, where a rollout has compounded least of its error: the earlier tasks' first moves
+# kept, their late frames drawn from what the real ones teach.
 PREDICTOR_DATA: dict[str, Any] = {
-    "mixed": lambda real, mixed: mixed,
-    "real": lambda real, mixed: real,
+    "mixed": lambda real, mixed, depth: mixed,
+    "real": lambda real, mixed, depth: real,
+    "early": lambda real, mixed, depth: Trajectories.concat(
+        [real, mixed.select(np.flatnonzero(~np.isin(mixed.task, real.task))).head(depth)]),
 }
 
 
@@ -207,7 +211,8 @@ class CRIL:
 
     def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int, length_margin: float,
                  imagine_end: str = "argmax", episode_factor: int = 1, soft_labels: bool = False,
-                 labeller: str = "previous", leg_cap: bool = False, predictor_data: str = "mixed") -> None:
+                 labeller: str = "previous", leg_cap: bool = False, predictor_data: str = "mixed",
+                 predictor_depth: int = 20) -> None:
         """`episode_factor` k: each earlier task is replayed as k x (the new task's demonstrations) imagined
         trajectories (1: as many as a rehearsal memory holds, the parity rule). The policy's budget stays the same;
         more first frames only spread that budget over more of the generator's scenes. `soft_labels`: each imagined
@@ -216,7 +221,8 @@ class CRIL:
         `labeller` (one of LABELLERS): with "learned", each earlier task is imagined and labelled by the policy as
         it was when that task was learned, its one real stage, instead of by a policy that has since learned it
         again from replay only. `leg_cap`: no imagined leg longer than the task's longest real one of that move
-        (`end_on_leg_cap`). `predictor_data` (a key of PREDICTOR_DATA): what the predictor learns from."""
+        (`end_on_leg_cap`). `predictor_data` (a key of PREDICTOR_DATA): what the predictor learns from;
+        `predictor_depth`: the imagined frames a trajectory it keeps with "early"."""
         self.device = device
         self.generator, self.gen_budget = build_part(cfg, FRAME_GENERATOR, num_tasks, device, seed)
         self.predictor, self.pred_budget = build_part(cfg, PREDICTOR, num_tasks, device, seed + 7,
@@ -236,6 +242,10 @@ class CRIL:
         if predictor_data not in PREDICTOR_DATA:
             raise ValueError(f"replay.predictor_data={predictor_data} is unknown; allowed: {', '.join(PREDICTOR_DATA)}")
         self.predictor_data = predictor_data
+        if int(predictor_depth) < 2:
+            raise ValueError(f"replay.predictor_depth={predictor_depth} is invalid; allowed: a whole number >= 2 "
+                             "(one imagined transition a trajectory)")
+        self.predictor_depth = int(predictor_depth)
         self.learned: dict[int, dict[str, torch.Tensor]] = {}  # labeller=learned: per task, the policy's weights
         self.caps: dict[int, int] = {}  # per learned task: the longest demonstration, the rollout cap
         self.shortest: dict[int, int] = {}  # per learned task: the shortest demonstration
@@ -275,7 +285,7 @@ class CRIL:
         first = mixed.first_frames()
         g = fit_once(ctx, self.generator, self.gen_budget, "generator", (first, mixed.task), lambda n, b:
                      self.generator.fit(first, mixed.task, n, b, progress=ctx.progress, log=ctx.log))
-        seen = PREDICTOR_DATA[self.predictor_data](real, mixed)
+        seen = PREDICTOR_DATA[self.predictor_data](real, mixed, self.predictor_depth)
         p = fit_once(ctx, self.predictor, self.pred_budget, "predictor", (seen,), lambda n, b:
                      self.predictor.fit(seen, n, b, progress=ctx.progress, log=ctx.log))
         if ctx.heldout is not None:

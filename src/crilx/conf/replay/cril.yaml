@@ -11,7 +11,9 @@ soft_labels: ${budget.soft_labels}      # imagined frames labelled with the prev
 leg_cap: ${budget.imagine_leg_cap}   # no imagined leg longer than the task's longest real one of that move
 labeller: previous      # who imagines and labels an earlier task: previous (the paper's: the policy after the last
                         # stage) or learned (the policy as it was when that task was learned; a copy a task kept)
-predictor_data: mixed   # what the predictor learns from after a stage: mixed (the paper's: real demonstrations and
-                        # the imagined replay) or real (the new task's real transitions only; crilx.replay.cril.PREDICTOR_DATA):
-                        # real keeps reach's scene and loses its motion, cril 0.86 -> 0.72 over two seeds
-                        # (experiments/quick_first_frames/cril_predictor_real/)
+predictor_data: mixed   # what the predictor learns from after a stage (crilx.replay.cril.PREDICTOR_DATA): mixed (the
+                        # paper's: real demonstrations and the imagined replay), real (the new task's real transitions
+                        # only: reach's scene kept and its motion lost, cril 0.86 -> 0.72 over two seeds,
+                        # experiments/quick_first_frames/cril_predictor_real/) or early (the real ones and the first
+                        # predictor_depth frames of each imagined trajectory)
+predictor_depth: 20
