@@ -13,7 +13,8 @@ labeller: previous      # who imagines and labels an earlier task: previous (the
                         # stage) or learned (the policy as it was when that task was learned; a copy a task kept)
 predictor_data: mixed   # what the predictor learns from after a stage (crilx.replay.cril.PREDICTOR_DATA): mixed (the
                         # paper's: real demonstrations and the imagined replay), real (the new task's real transitions
-                        # only: reach's scene kept and its motion lost, cril 0.86 -> 0.72 over two seeds,
+                        # only: reach's scene kept and its motion lost, cril 0.83 -> 0.69 over three seeds,
                         # experiments/quick_first_frames/cril_predictor_real/) or early (the real ones and the first
-                        # predictor_depth frames of each imagined trajectory)
+                        # predictor_depth frames of each imagined trajectory: 0.80 -> 0.73 over five seeds,
+                        # experiments/quick_first_frames/cril_predictor_early/)
 predictor_depth: 20
