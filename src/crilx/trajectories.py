@@ -143,17 +143,7 @@ class Trajectories:
         ids = np.asarray(episode_ids, np.int64)
         if not len(ids):
             return Trajectories.empty()
-        starts, ends = self.episode_starts[ids], self.episode_ends[ids]
-        index = np.concatenate([np.arange(s, e) for s, e in zip(starts, ends)])
-        return Trajectories(
-            np.ascontiguousarray(self.frames[index]),
-            self.actions[index],
-            np.cumsum(ends - starts).astype(np.int64),
-            self.task[ids],
-            self.replayed,
-            None if self.moves is None else self.moves[index],
-            None if self.targets is None else self.targets[index],
-        )
+        return self._spans(self.episode_starts[ids], self.episode_ends[ids], self.task[ids])
 
     def head(self, k: int) -> Trajectories:
         """A copy holding each episode's first `k` frames (all of a shorter one)."""
@@ -161,13 +151,17 @@ class Trajectories:
             raise ValueError(f"head needs k >= 1 frames an episode, got {k}")
         if not self.num_episodes:
             return Trajectories.empty()
-        starts, ends = self.episode_starts, np.minimum(self.episode_ends, self.episode_starts + k)
+        starts = self.episode_starts
+        return self._spans(starts, np.minimum(self.episode_ends, starts + k), self.task.copy())
+
+    def _spans(self, starts: np.ndarray, ends: np.ndarray, task: np.ndarray) -> Trajectories:
+        """A copy holding frames [starts[i], ends[i]) as episode i of task task[i], with their labels."""
         index = np.concatenate([np.arange(s, e) for s, e in zip(starts, ends)])
         return Trajectories(
             np.ascontiguousarray(self.frames[index]),
             self.actions[index],
             np.cumsum(ends - starts).astype(np.int64),
-            self.task.copy(),
+            task,
             self.replayed,
             None if self.moves is None else self.moves[index],
             None if self.targets is None else self.targets[index],
