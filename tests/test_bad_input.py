@@ -33,6 +33,7 @@ BAD = [
     (["+method=cril", "task_sequence.limit=0"], "task_sequence.limit=0 is invalid"),
     (["+method=cril", "budget.generator_steps=-5"], "budget.generator_steps=-5 is invalid"),
     (["+method=cril", "data.dart_noise=1.5"], "data.dart_noise=1.5 is invalid; allowed: a probability in [0, 1)"),
+    (["+method=cril", "data.env.grip=closed"], "data.env.grip=closed is unknown; allowed: open, task"),
     (["+method=cril", "train.weight_average=1.0"],
      "train.weight_average=1.0 is invalid; allowed: a decay in [0, 1) (0: off)"),
     (["+method=cril", "budget.scale=0"], "budget.scale=0.0 is invalid; allowed: a number > 0"),

@@ -141,6 +141,7 @@ def test_a_setting_added_later_leaves_a_runs_identity_alone_at_its_neutral_value
             del OmegaConf.select(older, group)[name]
     assert config_digest(older) == config_digest(cfg)
     for change in ("predictor.from_first=true", "predictor.motion_weight=1.0", "data.env.object_marker=true",
+                   "data.env.grip=task",
                    "budget.soft_labels=true", "budget.predictor_skips=true", "predictor.weight_average=0.99",
                    "predictor.net_move=true"):
         assert config_digest(tiny_config(tmp_path, "cril", change)) != config_digest(cfg), change

@@ -74,11 +74,24 @@ def test_key_changes_with_every_setting():
     # noise-free specs keep the key they had before dart_noise existed
     legacy = {k: v for k, v in base.as_dict().items() if k != "dart_noise"}
     legacy["env"] = {k: v for k, v in legacy["env"].items()
-                     if k not in ("goal_marker", "object_marker", "forward_at_reset")}  # and before the markers
+                     if k not in ("goal_marker", "object_marker", "forward_at_reset", "grip")}  # and before the markers
     blob = json.dumps({"format": 1, **legacy}, sort_keys=True)
     before = __import__("hashlib").sha256(blob.encode()).hexdigest()[:16]
     # the data whose first frames drew an earlier episode's goal keeps its key; the redrawn data has its own
     assert dataclasses.replace(base, env=EnvSettings(forward_at_reset=False)).key() == before != base.key()
+
+
+def test_the_grip_changes_the_key_only_of_a_task_whose_hand_it_closes():
+    """grip=task closes the hand on push, sweep and sweep-into alone; every other task's data, and the open
+    data of those three, keep the keys they had before the setting existed."""
+    for task in ("reach-v3", "drawer-open-v3", "door-open-v3"):
+        spec = DemoSpec(task, 5, 0, EnvSettings(), "1")
+        assert dataclasses.replace(spec, env=EnvSettings(grip="task")).key() == spec.key()
+    for task in ("push-v3", "sweep-v3", "sweep-into-v3"):
+        spec = DemoSpec(task, 5, 0, EnvSettings(), "1")
+        closed = dataclasses.replace(spec, env=EnvSettings(grip="task"))
+        assert closed.key() != spec.key()
+        assert DemoSpec.from_dict(closed.as_dict()) == closed
 
 
 def test_spec_rejects_bad_values():

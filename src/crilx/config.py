@@ -37,6 +37,7 @@ class EnvSchema:
     goal_marker: bool = False
     object_marker: bool = False
     forward_at_reset: bool = True
+    grip: str = "open"
 
 
 @dataclass

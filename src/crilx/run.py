@@ -67,6 +67,7 @@ NEUTRAL_SETTINGS: dict[str, Any] = {
     "train.offline_mix": "balanced",
     "train.lr_schedule": "constant",
     "data.env.object_marker": False,
+    "data.env.grip": "open",
     "replay.episode_factor": 1,
     "replay.soft_labels": False,
     "replay.labeller": "previous",

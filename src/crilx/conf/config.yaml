@@ -39,6 +39,8 @@ data:
     goal_marker: false  # draw the goal site (green) over the arm that hides it; reach's decisive frames need it
     object_marker: false  # draw the task's object (blue) over the arm that hides it: push, sweep, sweep-into
     forward_at_reset: true  # the first frame draws this episode's goal and object, not an earlier one's (crilx.sim.env)
+    grip: open          # the fingers' constant effort: open on every task (the paper's), or task: closed on push, sweep
+                        # and sweep-into, a 3 cm pushing face that forgives a centimetre of aim (crilx.sim.grip)
 
 train:
   epochs: 100           # policy budget per task: passes over the new task's demonstrations (same for every method)

@@ -26,6 +26,7 @@ from filelock import FileLock
 
 from crilx.sim.actions import NUM_ACTIONS
 from crilx.sim.env import EnvSettings
+from crilx.sim.grip import effort
 from crilx.sim.rollout import Episode
 from crilx.trajectories import FRAME_SHAPE, Trajectories
 
@@ -94,6 +95,10 @@ class DemoSpec:
             del d["env"]["object_marker"]  # and without the object marker
         if not d["env"].get("forward_at_reset"):
             del d["env"]["forward_at_reset"]  # and the data whose first frames drew an earlier episode's goal
+        # a task whose hand stays open keeps the key it had before the grip setting, under either grip; a closed
+        # hand is named by what the data depends on, the effort, not the setting that chose it
+        if effort(self.task, d["env"].pop("grip")):
+            d["env"]["grip"] = "closed"
         blob = json.dumps({"format": STORE_FORMAT, **d}, sort_keys=True)
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 

@@ -7,10 +7,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from crilx.sim.actions import MOVES, STOP
+from crilx.sim.grip import effort
 from crilx.sim.render import FrameRenderer, ensure_backend
 
 FRAME_SIZE = 64
-_ZERO = np.zeros(4)
 CAMERA = "topview"
 
 
@@ -32,12 +32,14 @@ class EnvSettings:
                                    # without it the first frame of every episode draws them where an earlier placement
                                    # left them, 3-4 px (up to 10) from where they are (experiments/ceiling/reset_goal.md);
                                    # false: the data recorded before this setting existed
+    grip: str = "open"  # the gripper effort every episode holds (crilx.sim.grip): open on every task (the paper's), or
+                        # task: closed on push, sweep and sweep-into, whose objects a closed hand pushes as one face
 
 
 class DiscreteEnv:
     """One Meta-World v3 task with random object/goal resets, stepped with discrete unit moves.
 
-    A move is one env step with a unit action on one axis (gripper effort 0), then
+    A move is one env step with a unit action on one axis (the task's constant gripper effort), then
     `settle_steps` zero-action steps so that the scene comes to rest; the frame is
     rendered before every decision. `success` is Meta-World's own `info["success"]`.
 
@@ -70,6 +72,8 @@ class DiscreteEnv:
                           settings.msaa_samples, settings.goal_marker)
             if render else None
         )
+        self.effort = effort(task, settings.grip)  # raises on an unknown grip before any work
+        self._rest = np.array([0.0, 0.0, 0.0, self.effort])  # a settle step: no move, the fingers held as they are
         self.obs: np.ndarray | None = None
         self.info: dict = {}
 
@@ -100,7 +104,7 @@ class DiscreteEnv:
     def step(self, action: int) -> tuple[np.ndarray, bool]:
         """Apply one discrete action; returns (frame after settling, success)."""
         if action != STOP:
-            move = np.zeros(4)
+            move = self._rest.copy()
             move[:3] = MOVES[action]
             if self.settings.settle_steps == 0:
                 self._env_step(move)
@@ -108,7 +112,7 @@ class DiscreteEnv:
                 self._physics_step(move)
                 for _ in range(self.settings.settle_steps - 1):
                     self._physics_step(None)
-                self._env_step(_ZERO)
+                self._env_step(self._rest)
         return self.render(), bool(self.info.get("success", False))
 
     def _env_step(self, a: np.ndarray) -> None:
@@ -120,12 +124,12 @@ class DiscreteEnv:
         `a=None` is a settle step (zero action): the mocap target it would set is where the
         move's step already put it (kinematic, clipped once). The goal-site position that
         `step` writes is recomputed by `mj_forward`, so it is skipped for every step.
-        Gripper effort is always 0 in this action space.
+        The fingers get the task's constant effort, as Meta-World's `step` gives them `a[3]`.
         """
         env = self.env
         if a is not None:
             env.set_xyz_action(a[:3])
-        env.do_simulation([0.0, 0.0], n_frames=env.frame_skip)
+        env.do_simulation([self.effort, -self.effort], n_frames=env.frame_skip)
         env.curr_path_length += 1
         if not env._did_see_sim_exception:
             self._mujoco.mj_forward(env.model, env.data)

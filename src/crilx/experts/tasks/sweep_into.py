@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from crilx.experts.base import EXPERTS
-from crilx.experts.tasks.push import FINGER_INNER_Y, FINGER_OUTER_Y, MINUS_FINGER_INNER, SlidingPushExpert, unit_move
+from crilx.experts.tasks.push import MINUS_FINGER_INNER, Hand, SlidingPushExpert, unit_move
 from crilx.sim.env import DiscreteEnv
 
 TABLE_TOP = 0.05  # this scene's table surface (the cube rests at z 0.07)
@@ -27,8 +27,9 @@ PRESS_Z = 0.031  # tcp height commanded when pressing on a fallen cube (its top 
 class SweepIntoExpert(SlidingPushExpert):
     """Push the cube like the puck (x to within 6 mm first, since the hole forgives little), then drag it in.
 
-    The cube is pushed along +y from between the fingers, so that when it drops the
-    -y finger is already just behind it, ready to press on its top. The cube cannot
+    The cube is pushed along +y from between the open fingers (or by the closed hand's
+    block), so that when it drops the -y finger is already just behind it, ready to
+    press on its top. The cube cannot
     turn (its inertia is huge), so its corners stay where its faces say.
     """
 
@@ -47,14 +48,16 @@ class SweepIntoExpert(SlidingPushExpert):
     def act(self, env: DiscreteEnv, frame: np.ndarray) -> int:
         obj = self.object_pos(env)
         if obj[2] < TABLE_TOP:
-            return self._drag_in(env.tcp, obj)
+            return self._drag_in(self.hand(env), env.tcp, obj)
         return super().act(env, frame)
 
-    def _drag_in(self, tcp: np.ndarray, obj: np.ndarray) -> int:
-        """Press the -y finger on the fallen cube's top, over its back half, and move along +y."""
-        over = np.array([obj[0], obj[1] + (FINGER_INNER_Y + FINGER_OUTER_Y) / 2 - self.object_radius / 2])
+    def _drag_in(self, hand: Hand, tcp: np.ndarray, obj: np.ndarray) -> int:
+        """Press the -y finger (the closed hand's block) on the fallen cube's top, over its back half, and move
+        along +y."""
+        back, front = hand.fingers_y[-1]  # the -y-most finger's span from the tcp
+        over = np.array([obj[0], obj[1] - (back + front) / 2 - self.object_radius / 2])
         pressing = tcp[2] <= obj[2] + self.object_radius + 0.002  # resting on the top, not hovering over it
-        finger_on_top = abs(tcp[0] - obj[0]) <= self.aim_tol + 0.005 and tcp[1] - FINGER_OUTER_Y < obj[1] + 0.01
+        finger_on_top = abs(tcp[0] - obj[0]) <= self.aim_tol + 0.005 and tcp[1] + back < obj[1] + 0.01
         if pressing:
             return unit_move(1, 1.0) if finger_on_top else unit_move(2, 1.0)
         err = over - tcp[:2]
