@@ -49,7 +49,8 @@ class Hand:
 
     @staticmethod
     def of(effort: float, y_face: float) -> Hand:
-        """The open hand with the pushing side `y_face`, or the closed hand (which has one side a direction)."""
+        """The open hand pushing along y with its side `y_face`, or the closed hand, whose block has one side facing
+        each way, so that `y_face` does not apply to it."""
         if effort:
             return Hand(((-CLOSED_HALF_Y, CLOSED_HALF_Y),), 0.0, CLOSED_HALF_Y)
         return Hand(((FINGER_INNER_Y, FINGER_OUTER_Y), (-FINGER_OUTER_Y, -FINGER_INNER_Y)),
