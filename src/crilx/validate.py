@@ -63,10 +63,12 @@ def check_settings(cfg: DictConfig) -> None:
         f"budget.{k}" for k in cfg.budget if not isinstance(cfg.budget[k], str)
     ):
         _positive(cfg, key, allow_zero=True)
-    from crilx.sim.grip import GRIPS
+    from crilx.sim import grip
 
-    if cfg.data.env.get("grip", "open") not in GRIPS:
-        raise ConfigError(f"data.env.grip={cfg.data.env.grip} is unknown; allowed: {', '.join(GRIPS)}")
+    try:
+        grip.check(cfg.data.env.get("grip", "open"))
+    except ValueError as e:
+        raise ConfigError(str(e)) from None
     noise = cfg.data.get("dart_noise", 0.0)
     if noise is None or not 0.0 <= noise < 1.0:
         raise ConfigError(f"data.dart_noise={noise} is invalid; allowed: a probability in [0, 1) (0: clean demonstrations)")
