@@ -250,6 +250,54 @@ def test_an_unknown_labeller_is_refused_before_any_work(tmp_path):
         validate(tiny_config(tmp_path, "cril", "replay.labeller=oldest"))
 
 
+def test_the_learned_predictor_draws_a_task_with_the_weights_it_had_after_that_task_s_stage(tmp_path):
+    from crilx.replay.cril import CRIL
+
+    cfg = tiny_config(tmp_path, "cril", "replay.predictor_weights=learned")
+    cril = CRIL(cfg, 2, torch.device("cpu"), 0, 1.0, predictor_weights="learned")
+    then = {k: v.clone() for k, v in cril.predictor.net.state_dict().items()}
+    cril.learned_predictor[0] = then
+    with torch.no_grad():  # a later stage's fit moves the current predictor on
+        for w in cril.predictor.net.parameters():
+            w.add_(1.0)
+    kept = cril._predictor(0)
+    assert kept is not cril.predictor
+    for k, v in kept.net.state_dict().items():
+        assert torch.equal(v, then[k])  # the kept weights
+    for (k, now), (_, was) in zip(cril.predictor.net.named_parameters(), kept.net.named_parameters(), strict=True):
+        assert not torch.equal(now, was), k  # the current predictor is left as it is
+    x = torch.zeros((2, 3, 64, 64))
+    a, t = torch.zeros(2, dtype=torch.long), torch.zeros(2, dtype=torch.long)
+    moved = torch.zeros(2, 3)
+    assert not torch.allclose(kept.step(x, a, t, x, moved), cril.predictor.step(x, a, t, x, moved))
+    cril.predictor_weights = "previous"  # the paper's: the current predictor itself
+    assert cril._predictor(0) is cril.predictor
+    with pytest.raises(ValueError, match="replay.predictor_weights=oldest is unknown; allowed: previous, learned"):
+        CRIL(cfg, 2, torch.device("cpu"), 0, 1.0, predictor_weights="oldest")
+
+
+def test_a_cril_run_with_the_learned_predictor_keeps_one_predictor_a_replayed_task(tmp_path):
+    previous = run_tiny(tmp_path / "a", "cril")
+    learned = run_tiny(tmp_path / "b", "cril", "replay.predictor_weights=learned")
+    assert learned["config"]["replay"]["predictor_weights"] == "learned"
+    assert previous["config_digest"] != learned["config_digest"]
+    saved = torch.load(tmp_path / "b" / "out" / "cril" / "checkpoints" / "stage1.pt", weights_only=False)
+    kept = saved["parts"]["strategy"]["learned_predictor"]
+    assert set(kept) == {0}  # the first task's; the last task is never replayed, its predictor never refitted
+    kept_bytes = sum(t.numel() * t.element_size() for t in kept[0].values())
+    assert kept_bytes > 0 and learned["memory_bytes"] - previous["memory_bytes"] == kept_bytes
+    # two tasks: the predictor after stage 0 is both the previous and the learned one, so the replay is the same
+    assert learned["replay_stats"][1]["replay_actions"] == previous["replay_stats"][1]["replay_actions"]
+
+
+def test_an_unknown_predictor_weights_is_refused_before_any_work(tmp_path):
+    from crilx.config import ConfigError
+    from crilx.validate import validate
+
+    with pytest.raises(ConfigError, match="replay.predictor_weights=oldest is unknown; allowed: previous, learned"):
+        validate(tiny_config(tmp_path, "cril", "replay.predictor_weights=oldest"))
+
+
 def test_a_cril_run_with_the_leg_cap_keeps_each_task_s_runs_and_replays_no_longer_leg(tmp_path):
     plain = run_tiny(tmp_path / "a", "cril")
     capped = run_tiny(tmp_path / "b", "cril", "budget.imagine_leg_cap=true")

@@ -186,6 +186,8 @@ class CRILReplaySchema(ReplaySchema):
     leg_cap: bool = False  # no imagined leg longer than the task's longest real one of that move
     predictor_data: str = "mixed"  # a key of crilx.replay.cril.PREDICTOR_DATA: what the predictor learns from
     predictor_depth: int = 20  # with predictor_data=early: the imagined frames a trajectory the predictor learns from
+    predictor_weights: str = "previous"  # a value of crilx.replay.cril.PREDICTOR_WEIGHTS: whose next frames an earlier
+    # task's imagined trajectories are drawn with
 
 
 @dataclass

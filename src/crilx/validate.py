@@ -77,7 +77,7 @@ def check_settings(cfg: DictConfig) -> None:
         raise ConfigError(f"train.weight_average={average} is invalid; allowed: a decay in [0, 1) (0: off)")
     if not cfg.budget.scale > 0:
         raise ConfigError(f"budget.scale={cfg.budget.scale} is invalid; allowed: a number > 0 (1: the preset's budgets)")
-    from crilx.replay.cril import IMAGINATION_ENDS, LABELLERS, PREDICTOR_DATA
+    from crilx.replay.cril import IMAGINATION_ENDS, LABELLERS, PREDICTOR_DATA, PREDICTOR_WEIGHTS
     from crilx.replay.generative import STEP_RULES
 
     if cfg.budget.replay_steps_per not in STEP_RULES:
@@ -139,6 +139,9 @@ def check_settings(cfg: DictConfig) -> None:
     labeller = (cfg.get("replay") or {}).get("labeller")
     if labeller is not None and labeller not in LABELLERS:
         raise ConfigError(f"replay.labeller={labeller} is unknown; allowed: {', '.join(LABELLERS)}")
+    weights = (cfg.get("replay") or {}).get("predictor_weights")
+    if weights is not None and weights not in PREDICTOR_WEIGHTS:
+        raise ConfigError(f"replay.predictor_weights={weights} is unknown; allowed: {', '.join(PREDICTOR_WEIGHTS)}")
     seen = (cfg.get("replay") or {}).get("predictor_data")
     if seen is not None and seen not in PREDICTOR_DATA:
         raise ConfigError(f"replay.predictor_data={seen} is unknown; allowed: {', '.join(PREDICTOR_DATA)}")

@@ -115,6 +115,14 @@ def end_on_leg_cap(actions: np.ndarray, lengths: np.ndarray, stops: np.ndarray, 
 # task was learned (a copy of its weights kept a task), so that a task's labels are not handed down through replay
 LABELLERS = ("previous", "learned")
 
+# whose next frames an earlier task's imagined trajectories are drawn with: "previous", the predictor after the last
+# stage (the paper's: one predictor, refitted every stage on its own rollouts of the earlier tasks), or "learned", the
+# predictor as it stood at the end of that task's own stage, when it had learned the task from real transitions (a
+# copy of its weights kept a task). Before the third task the paper's predictor draws reach from what it learned of
+# its own reach rollouts, whose late frames lost the goal marker and the arm's outline
+# (experiments/replay/README.md, sections 22-26); a kept copy draws every later stage's reach as the first did.
+PREDICTOR_WEIGHTS = ("previous", "learned")
+
 # What the predictor learns from after a stage, from (the stage's real demonstrations, them mixed with the imagined
 # replay of the earlier tasks, a depth). "mixed": all of it, the paper's; from the second stage on it then learns
 # earlier tasks' motion from its own rollouts, and what those rollouts lost (the goal marker, the arm's outline late
@@ -212,7 +220,7 @@ class CRIL:
     def __init__(self, cfg, num_tasks: int, device: torch.device, seed: int, length_margin: float,
                  imagine_end: str = "argmax", episode_factor: int = 1, soft_labels: bool = False,
                  labeller: str = "previous", leg_cap: bool = False, predictor_data: str = "mixed",
-                 predictor_depth: int = 20) -> None:
+                 predictor_depth: int = 20, predictor_weights: str = "previous") -> None:
         """`episode_factor` k: each earlier task is replayed as k x (the new task's demonstrations) imagined
         trajectories (1: as many as a rehearsal memory holds, the parity rule). The policy's budget stays the same;
         more first frames only spread that budget over more of the generator's scenes. `soft_labels`: each imagined
@@ -222,7 +230,9 @@ class CRIL:
         it was when that task was learned, its one real stage, instead of by a policy that has since learned it
         again from replay only. `leg_cap`: no imagined leg longer than the task's longest real one of that move
         (`end_on_leg_cap`). `predictor_data` (a key of PREDICTOR_DATA): what the predictor learns from;
-        `predictor_depth`: the imagined frames a trajectory it keeps with "early"."""
+        `predictor_depth`: the imagined frames a trajectory it keeps with "early". `predictor_weights` (one of
+        PREDICTOR_WEIGHTS): with "learned", each earlier task's next frames are drawn by the predictor as it was at
+        the end of that task's own stage, as `labeller` does for the policy."""
         self.device = device
         self.generator, self.gen_budget = build_part(cfg, FRAME_GENERATOR, num_tasks, device, seed)
         self.predictor, self.pred_budget = build_part(cfg, PREDICTOR, num_tasks, device, seed + 7,
@@ -246,6 +256,11 @@ class CRIL:
             raise ValueError(f"replay.predictor_depth={predictor_depth} is invalid; allowed: a whole number >= 2 "
                              "(one imagined transition a trajectory)")
         self.predictor_depth = int(predictor_depth)
+        if predictor_weights not in PREDICTOR_WEIGHTS:
+            raise ValueError(f"replay.predictor_weights={predictor_weights} is unknown; allowed: "
+                             f"{', '.join(PREDICTOR_WEIGHTS)}")
+        self.predictor_weights = predictor_weights
+        self.learned_predictor: dict[int, dict[str, torch.Tensor]] = {}  # predictor_weights=learned: per task
         self.learned: dict[int, dict[str, torch.Tensor]] = {}  # labeller=learned: per task, the policy's weights
         self.caps: dict[int, int] = {}  # per learned task: the longest demonstration, the rollout cap
         self.shortest: dict[int, int] = {}  # per learned task: the shortest demonstration
@@ -256,7 +271,7 @@ class CRIL:
         for task in sorted(self.caps):
             first = self.generator.sample(self.episode_factor * ctx.new_episodes, task)
             cap = max(2, int(round(self.caps[task] * self.length_margin)))
-            episodes = imagine(first, task, self._labeller(task, ctx.policy), self.predictor, cap, self.device,
+            episodes = imagine(first, task, self._labeller(task, ctx.policy), self._predictor(task), cap, self.device,
                                self.imagine_end, min(self.shortest.get(task, 1), cap), soft=self.soft_labels,
                                leg_runs=self.runs[task] if self.leg_cap else None)
             parts.append(Trajectories.from_episodes(episodes, task, replayed=True))
@@ -271,6 +286,15 @@ class CRIL:
             return policy
         kept = copy.deepcopy(policy)
         kept.load_state_dict(self.learned[task])
+        return kept
+
+    def _predictor(self, task: int) -> Any:
+        """The predictor that draws `task`'s next frames: the current one, or a copy whose network has the weights it
+        had at the end of `task`'s own stage (the copy's optimiser and random stream are never used)."""
+        if self.predictor_weights == "previous":
+            return self.predictor
+        kept = copy.deepcopy(self.predictor)
+        kept.net.load_state_dict(self.learned_predictor[task])
         return kept
 
     def after_task(self, ctx: StageContext, real: Trajectories, mixed: Trajectories) -> dict[str, dict]:
@@ -288,6 +312,10 @@ class CRIL:
         seen = PREDICTOR_DATA[self.predictor_data](real, mixed, self.predictor_depth)
         p = fit_once(ctx, self.predictor, self.pred_budget, "predictor", (seen,), lambda n, b:
                      self.predictor.fit(seen, n, b, progress=ctx.progress, log=ctx.log))
+        if self.predictor_weights == "learned":
+            for task in ctx.tasks:
+                self.learned_predictor[task] = {k: v.detach().cpu().clone()
+                                                for k, v in self.predictor.net.state_dict().items()}
         if ctx.heldout is not None:
             errors = {ctx.task_names[t]: self.predictor.open_loop_error(ctx.heldout(t)) for t in ctx.tasks}
             save_json(ctx.diag_dir, "predictor_open_loop.json", errors)
@@ -298,7 +326,7 @@ class CRIL:
     def state_dict(self) -> dict[str, Any]:
         return {"generator": self.generator.state_dict(), "predictor": self.predictor.state_dict(),
                 "caps": dict(self.caps), "shortest": dict(self.shortest), "runs": dict(self.runs),
-                "learned": dict(self.learned)}
+                "learned": dict(self.learned), "learned_predictor": dict(self.learned_predictor)}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.generator.load_state_dict(state["generator"])
@@ -307,9 +335,11 @@ class CRIL:
         self.shortest = {int(k): int(v) for k, v in state.get("shortest", {}).items()}
         self.runs = {int(k): [int(x) for x in v] for k, v in state.get("runs", {}).items()}
         self.learned = {int(k): v for k, v in state.get("learned", {}).items()}
+        self.learned_predictor = {int(k): v for k, v in state.get("learned_predictor", {}).items()}
 
     def memory_bytes(self) -> int:
-        kept = sum(t.numel() * t.element_size() for w in self.learned.values() for t in w.values())
+        kept = sum(t.numel() * t.element_size()
+                   for w in [*self.learned.values(), *self.learned_predictor.values()] for t in w.values())
         return int(self.generator.memory_bytes() + self.predictor.memory_bytes() + kept)
 
 
