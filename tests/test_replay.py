@@ -232,13 +232,19 @@ def test_the_learned_labeller_imagines_a_task_with_the_weights_it_was_learned_wi
         CRIL(cfg, 2, torch.device("cpu"), 0, 1.0, labeller="oldest")
 
 
-def test_a_cril_run_with_the_learned_labeller_keeps_one_policy_a_replayed_task(tmp_path):
-    previous = run_tiny(tmp_path / "a", "cril")
-    learned = run_tiny(tmp_path / "b", "cril", "replay.labeller=learned")
-    policy_bytes = learned["memory_bytes"] - previous["memory_bytes"]
-    assert policy_bytes > 0  # the weights kept for the first task (the last task is never replayed, none kept)
-    assert policy_bytes == learned["memory"]["policy_bytes"]  # one policy's weights and buffers, no more
-    # two tasks: the policy after stage 0 is both the previous and the learned one, so the replay is the same
+def test_a_cril_run_that_keeps_the_learned_models_holds_one_copy_a_task_the_live_ones_have_moved_on_from(tmp_path):
+    three = "task_sequence.limit=3"
+    previous = run_tiny(tmp_path / "a", "cril", three)
+    learned = run_tiny(tmp_path / "b", "cril", three, "replay.labeller=learned", "replay.predictor_weights=learned")
+    saved = torch.load(tmp_path / "b" / "out" / "cril" / "checkpoints" / "stage2.pt", weights_only=False)
+    policies, predictors = saved["parts"]["strategy"]["learned"], saved["parts"]["strategy"]["learned_predictor"]
+    # task 0's weights, copied when the second stage moved the models on; task 1's are the live models' (the last
+    # stage trains the policy after its replay is made and refits no predictor), so they are never copied
+    assert set(policies) == {0} and set(predictors) == {0}
+    kept = sum(t.numel() * t.element_size() for w in (policies[0], predictors[0]) for t in w.values())
+    assert learned["memory"]["policy_bytes"] > 0 and kept > learned["memory"]["policy_bytes"]
+    assert learned["memory_bytes"] - previous["memory_bytes"] == kept
+    # the second stage's replay of task 0 is imagined by the same models either way
     assert learned["replay_stats"][1]["replay_actions"] == previous["replay_stats"][1]["replay_actions"]
 
 
@@ -274,20 +280,6 @@ def test_the_learned_predictor_draws_a_task_with_the_weights_it_had_after_that_t
     assert cril._predictor(0) is cril.predictor
     with pytest.raises(ValueError, match="replay.predictor_weights=oldest is unknown; allowed: previous, learned"):
         CRIL(cfg, 2, torch.device("cpu"), 0, 1.0, predictor_weights="oldest")
-
-
-def test_a_cril_run_with_the_learned_predictor_keeps_one_predictor_a_replayed_task(tmp_path):
-    previous = run_tiny(tmp_path / "a", "cril")
-    learned = run_tiny(tmp_path / "b", "cril", "replay.predictor_weights=learned")
-    assert learned["config"]["replay"]["predictor_weights"] == "learned"
-    assert previous["config_digest"] != learned["config_digest"]
-    saved = torch.load(tmp_path / "b" / "out" / "cril" / "checkpoints" / "stage1.pt", weights_only=False)
-    kept = saved["parts"]["strategy"]["learned_predictor"]
-    assert set(kept) == {0}  # the first task's; the last task is never replayed, its predictor never refitted
-    kept_bytes = sum(t.numel() * t.element_size() for t in kept[0].values())
-    assert kept_bytes > 0 and learned["memory_bytes"] - previous["memory_bytes"] == kept_bytes
-    # two tasks: the predictor after stage 0 is both the previous and the learned one, so the replay is the same
-    assert learned["replay_stats"][1]["replay_actions"] == previous["replay_stats"][1]["replay_actions"]
 
 
 def test_an_unknown_predictor_weights_is_refused_before_any_work(tmp_path):

@@ -267,6 +267,9 @@ class CRIL:
         self.runs: dict[int, list[int]] = {}  # per learned task: the longest run of each action (`longest_runs`)
 
     def before_task(self, ctx: StageContext) -> Trajectories:
+        if self.labeller == "learned" and not ctx.last:
+            # the policy still has the weights it ended the last stage with; this stage moves them on
+            self._keep(self.learned, ctx.policy.state_dict())
         parts = []
         for task in sorted(self.caps):
             first = self.generator.sample(self.episode_factor * ctx.new_episodes, task)
@@ -281,8 +284,8 @@ class CRIL:
 
     def _labeller(self, task: int, policy: torch.nn.Module) -> torch.nn.Module:
         """The policy that imagines and labels `task`: the current one, or a copy set to the weights it had when
-        `task` was learned."""
-        if self.labeller == "previous":
+        `task` was learned (the current one itself for the last stage's tasks, whose weights it still has)."""
+        if self.labeller == "previous" or task not in self.learned:
             return policy
         kept = copy.deepcopy(policy)
         kept.load_state_dict(self.learned[task])
@@ -290,8 +293,9 @@ class CRIL:
 
     def _predictor(self, task: int) -> Any:
         """The predictor that draws `task`'s next frames: the current one, or a copy whose network has the weights it
-        had at the end of `task`'s own stage (the copy's optimiser and random stream are never used)."""
-        if self.predictor_weights == "previous":
+        had at the end of `task`'s own stage (the copy's optimiser and random stream are never used; the current
+        predictor itself for the tasks of its last fit)."""
+        if self.predictor_weights == "previous" or task not in self.learned_predictor:
             return self.predictor
         kept = copy.deepcopy(self.predictor)
         kept.net.load_state_dict(self.learned_predictor[task])
@@ -302,26 +306,32 @@ class CRIL:
             own = real.of_task(task)
             self.caps[task], self.shortest[task] = int(own.lengths.max()), int(own.lengths.min())
             self.runs[task] = longest_runs(own.actions, own.episode_ends).tolist()
-            if self.labeller == "learned" and not ctx.last:
-                self.learned[task] = {k: v.detach().cpu().clone() for k, v in ctx.policy.state_dict().items()}
         if ctx.last:
             return {}  # nothing is replayed after the last task; training now would only cost time
+        if self.predictor_weights == "learned":
+            # the predictor still has the weights its last fit ended on; this fit moves them on
+            self._keep(self.learned_predictor, self.predictor.net.state_dict(), skip=ctx.tasks)
         first = mixed.first_frames()
         g = fit_once(ctx, self.generator, self.gen_budget, "generator", (first, mixed.task), lambda n, b:
                      self.generator.fit(first, mixed.task, n, b, progress=ctx.progress, log=ctx.log))
         seen = PREDICTOR_DATA[self.predictor_data](real, mixed, self.predictor_depth)
         p = fit_once(ctx, self.predictor, self.pred_budget, "predictor", (seen,), lambda n, b:
                      self.predictor.fit(seen, n, b, progress=ctx.progress, log=ctx.log))
-        if self.predictor_weights == "learned":
-            for task in ctx.tasks:
-                self.learned_predictor[task] = {k: v.detach().cpu().clone()
-                                                for k, v in self.predictor.net.state_dict().items()}
         if ctx.heldout is not None:
             errors = {ctx.task_names[t]: self.predictor.open_loop_error(ctx.heldout(t)) for t in ctx.tasks}
             save_json(ctx.diag_dir, "predictor_open_loop.json", errors)
             for name, e in errors.items():
                 ctx.log({"event": "predictor_open_loop", "task": name, **_flat(e)})
         return {"generator": g, "predictor": p}
+
+    def _keep(self, kept: dict[int, dict[str, torch.Tensor]], weights: dict[str, torch.Tensor],
+              skip: Sequence[int] = ()) -> None:
+        """A copy of `weights` for every task learned so far that has none yet but those in `skip`: the tasks of
+        the stage or fit those weights ended, whose copy is taken only now that the model is about to move on.
+        Until then the live model serves them, so no task's weights are ever held twice."""
+        for task in sorted(self.caps):
+            if task not in kept and task not in skip:
+                kept[task] = {k: v.detach().cpu().clone() for k, v in weights.items()}
 
     def state_dict(self) -> dict[str, Any]:
         return {"generator": self.generator.state_dict(), "predictor": self.predictor.state_dict(),
