@@ -282,20 +282,18 @@ def test_the_learned_predictor_draws_a_task_with_the_weights_it_had_after_that_t
         CRIL(cfg, 2, torch.device("cpu"), 0, 1.0, predictor_weights="oldest")
 
 
-def test_budget_imagine_with_sets_both_the_labeller_and_the_predictor_weights(tmp_path):
+def test_budget_predictor_weights_sets_the_replay_s_predictor_weights(tmp_path):
     from crilx.config import ConfigError
     from crilx.run import config_digest
     from crilx.validate import validate
 
     paper = tiny_config(tmp_path, "cril")
     assert (paper.replay.labeller, paper.replay.predictor_weights) == ("previous", "previous")
-    kept = tiny_config(tmp_path, "cril", "budget.imagine_with=learned")
-    assert (kept.replay.labeller, kept.replay.predictor_weights) == ("learned", "learned")
+    kept = tiny_config(tmp_path, "cril", "budget.predictor_weights=learned")
+    assert (kept.replay.labeller, kept.replay.predictor_weights) == ("previous", "learned")
     assert config_digest(kept) != config_digest(paper)
-    explicit = tiny_config(tmp_path, "cril", "budget.imagine_with=previous")  # the neutral value: the same run
-    assert config_digest(explicit) == config_digest(paper)
-    with pytest.raises(ConfigError, match="budget.imagine_with=oldest is unknown; allowed: previous, learned"):
-        validate(tiny_config(tmp_path, "cril", "budget.imagine_with=oldest"))
+    with pytest.raises(ConfigError, match="budget.predictor_weights=oldest is unknown; allowed: previous, learned"):
+        validate(tiny_config(tmp_path, "cril", "budget.predictor_weights=oldest"))
 
 
 def test_an_unknown_predictor_weights_is_refused_before_any_work(tmp_path):

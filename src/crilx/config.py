@@ -86,7 +86,7 @@ class BudgetSchema:
     soft_labels: bool = False
     imagine_end: str = "argmax"
     imagine_leg_cap: bool = False
-    imagine_with: str = "previous"  # a value of crilx.replay.cril.LABELLERS (= PREDICTOR_WEIGHTS)
+    predictor_weights: str = "previous"  # a value of crilx.replay.cril.PREDICTOR_WEIGHTS
     scale: float = 1.0
     replay_steps_per: str = "stage"
 

@@ -82,7 +82,7 @@ NEUTRAL_SETTINGS: dict[str, Any] = {
     "replay.predictor_data": "mixed",
     "replay.predictor_depth": 20,
     "replay.predictor_weights": "previous",
-    "budget.imagine_with": "previous",
+    "budget.predictor_weights": "previous",
 }
 
 # Settings that only an offline strategy (one stage over several tasks) reads: left out of every other run's digest

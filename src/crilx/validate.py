@@ -136,9 +136,9 @@ def check_settings(cfg: DictConfig) -> None:
     if factor is not None and not (isinstance(factor, int) and factor >= 1):
         raise ConfigError(f"replay.episode_factor={factor} is invalid; allowed: a whole number >= 1 (1: as many "
                           "imagined trajectories per earlier task as the new task has demonstrations)")
-    with_ = (cfg.get("budget") or {}).get("imagine_with")
-    if with_ is not None and with_ not in LABELLERS:
-        raise ConfigError(f"budget.imagine_with={with_} is unknown; allowed: {', '.join(LABELLERS)}")
+    weights = (cfg.get("budget") or {}).get("predictor_weights")
+    if weights is not None and weights not in PREDICTOR_WEIGHTS:
+        raise ConfigError(f"budget.predictor_weights={weights} is unknown; allowed: {', '.join(PREDICTOR_WEIGHTS)}")
     labeller = (cfg.get("replay") or {}).get("labeller")
     if labeller is not None and labeller not in LABELLERS:
         raise ConfigError(f"replay.labeller={labeller} is unknown; allowed: {', '.join(LABELLERS)}")

@@ -86,10 +86,10 @@ budget:
                         # peak_move (ends there too, stop only where said; crilx.replay.cril)
   imagine_leg_cap: false  # an imagined trajectory also ends, with stop, where a move would run longer in a row than
                           # any of the task's demonstrations runs it (crilx.replay.cril.end_on_leg_cap); false: the paper's
-  imagine_with: previous  # whose policy and predictor imagine an earlier task in cril: previous (the paper's: the
-                          # ones after the last stage) or learned (copies of them as they were at the end of that
-                          # task's own stage, one a task, counted in memory; replay.labeller and
-                          # replay.predictor_weights, crilx.replay.cril)
+  predictor_weights: previous  # whose next frames cril imagines an earlier task with: previous (the paper's: the
+                               # predictor after the last stage) or learned (a copy of it as it was at the end of that
+                               # task's own stage, one a task, counted in memory; replay.predictor_weights,
+                               # crilx.replay.cril)
   replay_steps_per: stage  # generator and predictor steps are a stage's (the paper's), or each task's that the
                            # models hold after the stage (task: k x the steps once they must draw k tasks;
                            # crilx.replay.generative.STEP_RULES)

@@ -9,7 +9,7 @@ imagine_end: ${budget.imagine_end}   # where an imagined trajectory ends (crilx.
 episode_factor: 1       # imagined trajectories per earlier task = factor x the new task's demonstrations (1: parity)
 soft_labels: ${budget.soft_labels}      # imagined frames labelled with the previous policy's distribution over moves, not its argmax
 leg_cap: ${budget.imagine_leg_cap}   # no imagined leg longer than the task's longest real one of that move
-labeller: ${budget.imagine_with}   # who imagines and labels an earlier task: previous (the paper's: the policy after the last
+labeller: previous      # who imagines and labels an earlier task: previous (the paper's: the policy after the last
                         # stage) or learned (the policy as it was when that task was learned; a copy a task kept)
 predictor_data: mixed   # what the predictor learns from after a stage (crilx.replay.cril.PREDICTOR_DATA): mixed (the
                         # paper's: real demonstrations and the imagined replay), real (the new task's real transitions
@@ -18,6 +18,6 @@ predictor_data: mixed   # what the predictor learns from after a stage (crilx.re
                         # predictor_depth frames of each imagined trajectory: 0.80 -> 0.73 over five seeds,
                         # experiments/quick_first_frames/cril_predictor_early/)
 predictor_depth: 20
-predictor_weights: ${budget.imagine_with}   # whose next frames an earlier task is imagined with (crilx.replay.cril.PREDICTOR_WEIGHTS):
+predictor_weights: ${budget.predictor_weights}   # whose next frames an earlier task is imagined with (crilx.replay.cril.PREDICTOR_WEIGHTS):
                         # previous (the paper's: the predictor after the last stage) or learned (the predictor as it
                         # was at the end of that task's own stage; a copy of its weights kept a task)
