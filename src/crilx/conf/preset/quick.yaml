@@ -58,6 +58,11 @@ budget:
   imagine_end: peak   # imagined trajectories end where p(stop) peaks (experiments/replay/README.md)
   soft_labels: true   # replay labelled with the previous policy's distribution: cril +0.104 paired (section 13);
                       # dgr and tdgr by the same rule
+  predictor_weights: learned  # cril imagines each earlier task with the predictor as it was after that task's own
+                              # stage (a copy a task, 11.5 MB): the reach replay before task 3 as sharp as before
+                              # task 2; cril 0.800 -> 0.878 success, paired +0.078 [+0.003, +0.153], five seeds,
+                              # AVX-512 AMD EPYC; 35.8 MB kept against rehearsal's 37.6
+                              # (experiments/quick_first_frames/cril_predictor_learned/NOTES.md)
 eval:
   episodes: 10          # after tasks 1 and 2
   final_episodes: 30    # after the last task: the headline figures

@@ -18,6 +18,8 @@ predictor_data: mixed   # what the predictor learns from after a stage (crilx.re
                         # predictor_depth frames of each imagined trajectory: 0.80 -> 0.73 over five seeds,
                         # experiments/quick_first_frames/cril_predictor_early/)
 predictor_depth: 20
-predictor_weights: ${budget.predictor_weights}   # whose next frames an earlier task is imagined with (crilx.replay.cril.PREDICTOR_WEIGHTS):
-                        # previous (the paper's: the predictor after the last stage) or learned (the predictor as it
-                        # was at the end of that task's own stage; a copy of its weights kept a task)
+predictor_weights: ${budget.predictor_weights}   # whose next frames an earlier task is imagined with
+                        # (crilx.replay.cril.PREDICTOR_WEIGHTS): previous (the paper's: the predictor after the last
+                        # stage) or learned (the predictor as it was at the end of that task's own stage; a copy of its
+                        # weights kept a task): cril 0.800 -> 0.878 over five seeds, the quick preset's
+                        # (experiments/quick_first_frames/cril_predictor_learned/)
