@@ -287,18 +287,16 @@ class CRIL:
         `task` was learned (the current one itself for the last stage's tasks, whose weights it still has)."""
         if self.labeller == "previous" or task not in self.learned:
             return policy
-        kept = copy.deepcopy(policy)
-        kept.load_state_dict(self.learned[task])
-        return kept
+        return _with_weights(policy, self.learned[task])
 
     def _predictor(self, task: int) -> Any:
         """The predictor that draws `task`'s next frames: the current one, or a copy whose network has the weights it
-        had at the end of `task`'s own stage (the copy's optimiser and random stream are never used; the current
-        predictor itself for the tasks of its last fit)."""
+        had at the end of `task`'s own stage (the current predictor itself for the tasks of its last fit). Only the
+        network is copied: imagining reads nothing else, and the optimiser and random stream stay the live one's."""
         if self.predictor_weights == "previous" or task not in self.learned_predictor:
             return self.predictor
-        kept = copy.deepcopy(self.predictor)
-        kept.net.load_state_dict(self.learned_predictor[task])
+        kept = copy.copy(self.predictor)
+        kept.net = _with_weights(self.predictor.net, self.learned_predictor[task])
         return kept
 
     def after_task(self, ctx: StageContext, real: Trajectories, mixed: Trajectories) -> dict[str, dict]:
@@ -351,6 +349,13 @@ class CRIL:
         kept = sum(t.numel() * t.element_size()
                    for w in [*self.learned.values(), *self.learned_predictor.values()] for t in w.values())
         return int(self.generator.memory_bytes() + self.predictor.memory_bytes() + kept)
+
+
+def _with_weights(module: torch.nn.Module, weights: dict[str, torch.Tensor]) -> torch.nn.Module:
+    """A copy of `module` set to `weights` (a kept state dict), leaving `module` as it is."""
+    kept = copy.deepcopy(module)
+    kept.load_state_dict(weights)
+    return kept
 
 
 def _flat(d: dict, prefix: str = "") -> dict:

@@ -7,9 +7,9 @@ resets of 20 even while it follows the cube's drift, so the expert must aim and 
 millimetres, a third of a 1.9 cm pixel (experiments/ceiling/probes/push_aim.py, in
 experiments/ceiling/README.md, "A closed hand for the pushing tasks"). With effort 1 the fingers close
 to +-1.2 cm of the tool-centre point and push as one 3 cm face on either axis, which succeeds on 20 of
-20 from anywhere within a centimetre-wide window. `grip=task` closes the hand on the three tasks that only push a small object; every other
-task keeps it open (drawer, door, window and faucet are hooked or pushed between or by the open
-fingers). `grip=open` is the data as recorded before the setting existed.
+20 from anywhere within a centimetre-wide window. `grip=task` closes the hand on the three tasks that
+only push a small object; every other task keeps it open (drawer, door, window and faucet are hooked
+or pushed between or by the open fingers). `grip=open` is the data as recorded before the setting existed.
 """
 
 from __future__ import annotations
