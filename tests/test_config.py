@@ -50,6 +50,10 @@ def test_presets_set_budgets_that_components_read():
     paper = compose_config(["+method=cril", "preset=paper"])
     assert smoke.generator.steps < paper.generator.steps
     assert paper.train.batch_size == 1024
+    # the closed-loop stop rule: 0.99 where 100 demonstrations make the policy confident, 0.9 at 20 (whose records
+    # were made at it); every method of a preset alike
+    assert {compose_config([f"+method={m}", "preset=paper"]).eval.stop_threshold for m in ("joint", "cril")} == {0.99}
+    assert {compose_config([f"+method={m}"]).eval.stop_threshold for m in ("joint", "cril")} == {0.9}
     # the GANs' task bias: on at the CPU budgets, the paper's recipe at the paper's; it reaches every GAN
     assert smoke.generator.task_bias and not paper.generator.task_bias
     assert compose_config(["+method=tdgr"]).generator.task_bias

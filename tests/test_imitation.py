@@ -33,6 +33,24 @@ def test_a_stop_below_the_threshold_becomes_the_likeliest_move():
     assert closed_loop_action(_logits([0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.7]), 0.5) == 6
 
 
+def test_a_higher_stop_threshold_makes_the_same_move_wherever_a_lower_one_did_not_stop():
+    """Why success can only rise with the threshold, episode by episode: Meta-World ends an episode at success
+    before the policy acts, so a successful episode never stopped; on each of its frames a higher threshold makes
+    the same move, the simulator is deterministic, and the episode replays to the same success."""
+    g = torch.Generator().manual_seed(0)
+    thresholds = [0.5, 0.9, 0.99, 1.01]
+    held = 0
+    for _ in range(500):
+        logits = torch.randn(7, generator=g) * 3
+        moves = [closed_loop_action(logits, t) for t in thresholds]
+        for low, high in zip(moves, moves[1:]):
+            if low != STOP:
+                assert high == low
+                held += 1
+    assert held > 500  # the property was checked, not skipped
+    assert closed_loop_action(_logits([0.95, 0.05, 0, 0, 0, 0, 0]), 0.99) == 1  # and 0.99 overrides a 0.95 stop
+
+
 def test_epochs_give_every_method_the_same_updates_per_task_and_joint_their_sum():
     b = Budget(steps=None, epochs=10, batch_size=32, curve_every=50)
     frames = {0: 1000, 1: 333, 2: 64}

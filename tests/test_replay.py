@@ -338,11 +338,11 @@ def test_the_predictor_learns_from_what_predictor_data_names(tmp_path, monkeypat
         cril = CRIL(cfg, 3, torch.device("cpu"), 0, 1.0, predictor_data=rule, predictor_depth=3)
         done = {"updates": 0, "samples": 0}
 
-        def fit(data, *args, rule=rule, **kwargs):
+        def fit(data, *args, rule=rule, done=done, **kwargs):
             seen[rule] = data
             return done
 
-        monkeypatch.setattr(cril.generator, "fit", lambda *a, **k: done)
+        monkeypatch.setattr(cril.generator, "fit", lambda *a, done=done, **k: done)
         monkeypatch.setattr(cril.predictor, "fit", fit)
         ctx = SimpleNamespace(tasks=[1], last=False, held=2, fits=FitCache(None), heldout=None, progress=False,
                               log=lambda *a: None)

@@ -24,3 +24,8 @@ budget:
 eval:
   episodes: 20
   final_episodes: 50
+  stop_threshold: 0.99  # 100 demonstrations a task make the policy confident everywhere, and at 0.9 it stops a few
+                        # moves short: single-task checkpoints at 100 demonstrations, door-open 0.73 -> 0.90,
+                        # drawer-open 0.90 -> 0.97, coffee-button 0.93 -> 1.00, sweep-into (closed hand, marker) 0.91
+                        # -> 0.97, on the same resets; a higher threshold never turns a success into a failure
+                        # (experiments/ceiling/README.md, "The stop rule at 100 demonstrations")
