@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import sys
+from itertools import groupby
 from pathlib import Path
 
 import numpy as np
@@ -30,18 +31,18 @@ TASK = "reach-v3"
 
 
 def runs(actions) -> list[tuple[str, int]]:
-    out: list[list] = []
-    for a in actions:
-        name = NAMES[int(a)]
-        if out and out[-1][0] == name:
-            out[-1][1] += 1
-        else:
-            out.append([name, 1])
-    return [(n, k) for n, k in out]
+    return [(NAMES[int(a)], len(list(group))) for a, group in groupby(actions)]
 
 
-def first(legs: list[tuple[str, int]], axis: str) -> tuple[str, int] | None:
-    return next(((n, k) for n, k in legs if n[1] == axis), None)
+def first(legs: list[tuple[str, int]], axis: str, start: int = 0) -> int | None:
+    """Index of the first leg along `axis` at or after `start`."""
+    return next((i for i in range(start, len(legs)) if legs[i][0][1] == axis), None)
+
+
+def x_after_y(legs: list[tuple[str, int]]) -> str | None:
+    y = first(legs, "y")
+    x = first(legs, "x", y + 1) if y is not None else None
+    return legs[x][0] if x is not None else None
 
 
 def main(dirs: list[str]) -> None:
@@ -67,10 +68,9 @@ def main(dirs: list[str]) -> None:
             ex = rollout(env, expert.act, seed, 200, on_reset=expert.reset)
             pl, el = runs(ep.actions), runs(ex.actions)
             py, ey = first(pl, "y"), first(el, "y")
-            over = py is not None and ey is not None and py[0] == ey[0] and py[1] > ey[1] + 3
+            over = py is not None and ey is not None and pl[py][0] == el[ey][0] and pl[py][1] > el[ey][1] + 3
             overshoot += over
-            after_p = next((n for n, _ in pl[pl.index(py) + 1:] if n[1] == "x"), None) if py in pl else None
-            after_e = next((n for n, _ in el[el.index(ey) + 1:] if n[1] == "x"), None) if ey in el else None
+            after_p, after_e = x_after_y(pl), x_after_y(el)
             turned = after_p is not None and after_e is not None and after_p != after_e
             wrong_x += turned
             print(f"reset {i}: {ep.end} at {ep.length}; goal {np.round(goal, 3)}; end - goal {np.round(end - goal, 3)}"
